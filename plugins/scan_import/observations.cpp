@@ -1,5 +1,7 @@
 #include "observations.h"
 
+#include <strata/camera_models.h>
+
 #include <mrpt/maps/CPointsMapXYZI.h>
 #include <mrpt/maps/CSimplePointsMap.h>
 
@@ -89,11 +91,14 @@ mrpt::obs::CObservation3DRangeScan::Ptr makeRangeScan(const ScanData& scan,
   cam.ncols = static_cast<uint32_t>(image.cols);
   cam.nrows = static_cast<uint32_t>(image.rows);
   if (image.spherical) {
-    // The convention sim_world and virtual_scans share for regular spherical images.
-    cam.setIntrinsicParamsFromValues(1.0 / image.azimuthStep, 1.0 / image.elevationStep,
-                                     -image.azimuth0 / image.azimuthStep,
-                                     -image.elevation0 / image.elevationStep);
-    cam.cameraName = kSphericalLayoutCameraName;
+    SphericalRangeImageLayout layout;  // strata/camera_models.h
+    layout.rows = image.rows;
+    layout.cols = image.cols;
+    layout.azimuth0 = image.azimuth0;
+    layout.azimuthStep = image.azimuthStep;
+    layout.elevation0 = image.elevation0;
+    layout.elevationStep = image.elevationStep;
+    encodeLayout(layout, cam);
   } else {
     cam.setIntrinsicParamsFromValues(1.0, 1.0, static_cast<double>(image.cols) / 2.0,
                                      static_cast<double>(image.rows) / 2.0);

@@ -23,6 +23,8 @@
 #include "range_image.h"
 #include "scan_data.h"
 
+#include <strata/camera_models.h>
+
 #include <mrpt/obs/CObservation3DRangeScan.h>
 #include <mrpt/obs/CObservationPointCloud.h>
 #include <mrpt/poses/CPose3D.h>
@@ -34,7 +36,7 @@
 namespace strata::scan_import {
 
 /// cameraParams.cameraName of range images with a regular spherical layout.
-inline constexpr const char* kSphericalLayoutCameraName = "strata_spherical_range_image";
+inline constexpr const char* kSphericalLayoutCameraName = strata::kSphericalRangeImageName;
 
 struct ObservationOptions {
   std::string label = "scan3d";

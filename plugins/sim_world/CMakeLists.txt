@@ -4,7 +4,7 @@
 strata_add_core(sim_world
   SOURCES classes.cpp random.cpp primitives.cpp texture.cpp world.cpp world_builders.cpp
           world_parser.cpp bvh.cpp scene.cpp route.cpp lrf.cpp rotating_laser.cpp
-          panoramic_camera.cpp omnistereo.cpp odometry.cpp ray_labels.cpp occupancy.cpp
+          omnistereo.cpp odometry.cpp ray_labels.cpp occupancy.cpp
           robot_simulator.cpp render.cpp
   LIBRARIES strata::framework mrpt::maps mrpt::obs mrpt::poses mrpt::img)
 target_compile_options(strata_sim_world_core PRIVATE -Wall -Wextra)

@@ -8,15 +8,6 @@
 
 namespace strata::sim_world {
 
-namespace {
-constexpr const char* kLayoutName = "strata_spherical_range_image";
-}
-
-Vec3 RangeImageLayout::direction(std::size_t row, std::size_t col) const {
-  const double az = azimuth(col), el = elevation(row);
-  return {std::cos(el) * std::cos(az), std::cos(el) * std::sin(az), std::sin(el)};
-}
-
 RangeImageLayout layoutOf(const RotatingLaserConfig& c) {
   if (!(c.azimuthStepDeg > 0) || !(c.elevationStepDeg > 0) ||
       !(c.elevationMaxDeg > c.elevationMinDeg))
@@ -34,16 +25,7 @@ RangeImageLayout layoutOf(const RotatingLaserConfig& c) {
 }
 
 std::optional<RangeImageLayout> rangeImageLayout(const mrpt::obs::CObservation3DRangeScan& o) {
-  const auto& cam = o.cameraParams;
-  if (cam.cameraName != kLayoutName || cam.fx() <= 0 || cam.fy() <= 0) return std::nullopt;
-  RangeImageLayout l;
-  l.cols = cam.ncols;
-  l.rows = cam.nrows;
-  l.azimuthStep = 1.0 / cam.fx();
-  l.azimuth0 = -cam.cx() / cam.fx();
-  l.elevationStep = 1.0 / cam.fy();
-  l.elevation0 = -cam.cy() / cam.fy();
-  return l;
+  return decodeSphericalLayout(o.cameraParams);
 }
 
 RotatingScan simulateRotatingScan(const Scene& scene, const mrpt::poses::CPose3D& robotPose,
@@ -63,13 +45,8 @@ RotatingScan simulateRotatingScan(const Scene& scene, const mrpt::poses::CPose3D
   obs->hasRangeImage = true;
   obs->rangeImage_setSize(static_cast<int>(L.rows), static_cast<int>(L.cols));
   obs->rangeImage.fill(0);
-  auto& cam = obs->cameraParams;
-  cam.ncols = static_cast<std::uint32_t>(L.cols);
-  cam.nrows = static_cast<std::uint32_t>(L.rows);
-  cam.setIntrinsicParamsFromValues(1.0 / L.azimuthStep, 1.0 / L.elevationStep,
-                                   -L.azimuth0 / L.azimuthStep, -L.elevation0 / L.elevationStep);
-  cam.cameraName = kLayoutName;
-  obs->cameraParamsIntensity = cam;
+  encodeLayout(L, obs->cameraParams);
+  obs->cameraParamsIntensity = obs->cameraParams;
 
   out.labels.assign(L.rows * L.cols, kNone);
   const Transform sensor = toTransform(robotPose + cfg.sensorPose);

@@ -10,12 +10,14 @@
 /// observation: rangeImage(j, i) = round(D_ij / rangeUnits), 0 = no return; points3D_* hold the
 /// valid returns in the sensor frame (x forward, y left, z up) with points3D_idxs_x = i and
 /// points3D_idxs_y = j; range_is_depth = false. The layout is also encoded in `cameraParams`
-/// (cameraName "strata_spherical_range_image", fx = 1/daz, cx = -az_0/daz, fy = 1/del,
-/// cy = -el_min/del, in radians) so that rangeImageLayout() recovers it from a rawlog.
+/// (strata/camera_models.h: cameraName "strata_spherical_range_image", fx = 1/daz, cx = -az_0/daz,
+/// fy = 1/del, cy = -el_min/del, in radians) so that rangeImageLayout() recovers it from a rawlog.
 #pragma once
 
 #include "classes.h"
 #include "scene.h"
+
+#include <strata/camera_models.h>
 
 #include <mrpt/obs/CObservation3DRangeScan.h>
 #include <mrpt/poses/CPose3D.h>
@@ -43,18 +45,7 @@ struct RotatingLaserConfig {
 };
 
 /// The geometry of an organised range image (radians).
-struct RangeImageLayout {
-  std::size_t rows = 0, cols = 0;
-  double azimuth0 = 0, azimuthStep = 0, elevation0 = 0, elevationStep = 0;
-  double azimuth(std::size_t col) const {
-    return azimuth0 + azimuthStep * static_cast<double>(col);
-  }
-  double elevation(std::size_t row) const {
-    return elevation0 + elevationStep * static_cast<double>(row);
-  }
-  /// Unit ray of pixel (row, col) in the sensor frame.
-  Vec3 direction(std::size_t row, std::size_t col) const;
-};
+using RangeImageLayout = strata::SphericalRangeImageLayout;  // strata/camera_models.h
 
 /// Layout of a configuration (throws std::invalid_argument on a degenerate one).
 RangeImageLayout layoutOf(const RotatingLaserConfig& config);

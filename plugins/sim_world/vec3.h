@@ -3,6 +3,8 @@
 /// Plain structs (no Eigen) so the inner loops stay transparent to the optimiser.
 #pragma once
 
+#include <mrpt/math/TPoint3D.h>
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -13,6 +15,9 @@ struct Vec3 {
   double x = 0, y = 0, z = 0;
   constexpr Vec3() = default;
   constexpr Vec3(double x_, double y_, double z_) : x(x_), y(y_), z(z_) {}
+  /// From the SDK's MRPT points (camera_models.h); the way back is toPoint().
+  Vec3(const mrpt::math::TPoint3D& p) : x(p.x), y(p.y), z(p.z) {}  // NOLINT: implicit on purpose
+  mrpt::math::TPoint3D toPoint() const { return {x, y, z}; }
   double operator[](int i) const { return i == 0 ? x : (i == 1 ? y : z); }
   double& operator[](int i) { return i == 0 ? x : (i == 1 ? y : z); }
 };

@@ -1,5 +1,7 @@
 #include "scan_adapter.h"
 
+#include <strata/camera_models.h>
+
 #include <mrpt/math/CMatrixFixed.h>
 
 #include <algorithm>
@@ -11,7 +13,6 @@ namespace strata::virtual_scans {
 
 namespace {
 
-constexpr const char* kSphericalLayoutName = "strata_spherical_range_image";
 constexpr double kTwoPi = 6.283185307179586;
 const float kNaN = std::numeric_limits<float>::quiet_NaN();
 
@@ -27,26 +28,6 @@ std::string sizeText(std::size_t rows, std::size_t cols) {
 
 }  // namespace
 
-bool sphericalLayoutOf(const mrpt::obs::CObservation3DRangeScan& obs, SphericalLayout& layout) {
-  const auto& cam = obs.cameraParams;
-  if (cam.cameraName != kSphericalLayoutName || !(cam.fx() != 0) || !(cam.fy() != 0)) return false;
-  layout.azimuthStep = 1.0 / cam.fx();
-  layout.azimuth0 = -cam.cx() / cam.fx();
-  layout.elevationStep = 1.0 / cam.fy();
-  layout.elevation0 = -cam.cy() / cam.fy();
-  return true;
-}
-
-void setSphericalLayout(mrpt::obs::CObservation3DRangeScan& obs, std::size_t rows, std::size_t cols,
-                        const SphericalLayout& l) {
-  auto& cam = obs.cameraParams;
-  cam.ncols = static_cast<std::uint32_t>(cols);
-  cam.nrows = static_cast<std::uint32_t>(rows);
-  cam.setIntrinsicParamsFromValues(1.0 / l.azimuthStep, 1.0 / l.elevationStep,
-                                   -l.azimuth0 / l.azimuthStep, -l.elevation0 / l.elevationStep);
-  cam.cameraName = kSphericalLayoutName;
-}
-
 void ScanAdapter::convert(const mrpt::obs::CObservation3DRangeScan& obs, RangeImage& image,
                           AdapterInfo& info) {
   info = AdapterInfo{};
@@ -61,8 +42,9 @@ void ScanAdapter::convert(const mrpt::obs::CObservation3DRangeScan& obs, RangeIm
                        " (rows x columns): an organised scan needs at least 3 rows (points per "
                        "vertical raw scan) and one column");
   const std::size_t n = rows_ * cols_;
-  SphericalLayout layout;
-  const bool hasLayout = sphericalLayoutOf(obs, layout);
+  const auto spherical = decodeSphericalLayout(obs.cameraParams);
+  const bool hasLayout = spherical.has_value();
+  const SphericalRangeImageLayout layout = spherical.value_or(SphericalRangeImageLayout{});
   const std::size_t np = obs.points3D_x.size();
   const bool hasPoints = obs.hasPoints3D && np > 0 && obs.points3D_y.size() == np &&
                          obs.points3D_z.size() == np && obs.points3D_idxs_x.size() == np &&

@@ -69,16 +69,6 @@ struct AdapterInfo {
   double maxAzimuthDeviation = 0;      ///< rad: measured column azimuth vs its ray
 };
 
-/// The layout sim_world encodes in CObservation3DRangeScan::cameraParams (radians).
-struct SphericalLayout {
-  double azimuth0 = 0, azimuthStep = 0, elevation0 = 0, elevationStep = 0;
-};
-/// The layout of `obs`, if it carries one.
-bool sphericalLayoutOf(const mrpt::obs::CObservation3DRangeScan& obs, SphericalLayout& layout);
-/// Write `layout` into `obs.cameraParams` (for producers and tests).
-void setSphericalLayout(mrpt::obs::CObservation3DRangeScan& obs, std::size_t rows, std::size_t cols,
-                        const SphericalLayout& layout);
-
 /// Converts observations, keeping its buffers from scan to scan.
 class ScanAdapter {
  public:

@@ -243,7 +243,7 @@ TEST(PanoramicCamera, RoundTripWithinHalfAPixel) {
         const Vec3 ray = cam.pixelToRay(pu, pv);
         EXPECT_NEAR(norm(ray), 1.0, 1e-12);
         const Vec3 point = ray * rng.uniform(0.3, 30.0);
-        const auto px = cam.pointToPixel(point);
+        const auto px = cam.pointToPixel(point.toPoint());
         ASSERT_TRUE(px.has_value());
         double du = std::abs(px->first - pu);
         du = std::min(du, cam.width - du);  // the seam
@@ -310,7 +310,7 @@ TEST(OmniStereo, RenderedPairIsGeometricallyConsistent) {
       const float r = pair.upper.range[static_cast<std::size_t>(v) * 720 + u];
       ASSERT_GT(r, 0);
       const Vec3 local = rig.upperCenter() + rig.camera.pixelToRay(u, v) * r;  // robot frame
-      const auto pl = rig.camera.pointToPixel(local - rig.lowerCenter());
+      const auto pl = rig.camera.pointToPixel((local - rig.lowerCenter()).toPoint());
       ASSERT_TRUE(pl.has_value());
       EXPECT_NEAR(pl->first, u, 1e-6);
       const double rho = std::hypot(local.x, local.y);

@@ -1,5 +1,7 @@
 #include "synthetic_scene.h"
 
+#include <strata/camera_models.h>
+
 #include "scan_adapter.h"
 
 #include <algorithm>
@@ -236,12 +238,14 @@ mrpt::obs::CObservation3DRangeScan::Ptr renderObservation(const Scene& scene,
       }
     }
   if (layout) {
-    SphericalLayout l;
+    SphericalRangeImageLayout l;
+    l.rows = cfg.rows;
+    l.cols = cfg.cols;
     l.azimuth0 = leftToRight ? cfg.az0 + cfg.azStep * static_cast<double>(cfg.cols - 1) : cfg.az0;
     l.azimuthStep = leftToRight ? -cfg.azStep : cfg.azStep;
     l.elevation0 = topDown ? cfg.el0 + cfg.elStep * static_cast<double>(cfg.rows - 1) : cfg.el0;
     l.elevationStep = topDown ? -cfg.elStep : cfg.elStep;
-    setSphericalLayout(*obs, cfg.rows, cfg.cols, l);
+    encodeLayout(l, obs->cameraParams);
   } else {
     // A dummy pinhole, as scan_import writes it: carries only the size.
     obs->cameraParams.ncols = static_cast<std::uint32_t>(cfg.cols);
