@@ -3,6 +3,8 @@
 // freedom), a closed path along it, simulated 180-beam scans and odometry that drifts.
 #pragma once
 
+#include "laser_test_world.h"
+
 #include <mrpt/maps/COccupancyGridMap2D.h>
 #include <mrpt/obs/CObservation2DRangeScan.h>
 #include <mrpt/poses/CPose2D.h>
@@ -59,51 +61,7 @@ inline mrpt::maps::COccupancyGridMap2D makeRing() {
 /// The corridor centre line (1.5 m from the walls), counter-clockwise, every `step` metres,
 /// `laps` times round, heading along the path (corners rounded with a 1 m radius).
 inline std::vector<mrpt::poses::CPose2D> ringPath(double step, double laps = 1.0) {
-  const double x0 = 1.5, y0 = 1.5, x1 = 32.5, y1 = 22.5, r = 1.0;
-  const double sx = (x1 - x0) - 2 * r, sy = (y1 - y0) - 2 * r, arc = M_PI / 2 * r;
-  const double segs[8] = {sx, arc, sy, arc, sx, arc, sy, arc};
-  const double lap = 2 * sx + 2 * sy + 4 * arc;
-  std::vector<mrpt::poses::CPose2D> out;
-  for (double s = 0; s < laps * lap; s += step) {
-    double u = std::fmod(s, lap);
-    int k = 0;
-    while (k < 7 && u > segs[k]) u -= segs[k++];
-    double x = 0, y = 0, phi = 0;
-    switch (k) {
-      case 0:
-        x = x0 + r + u;
-        y = y0;
-        phi = 0;
-        break;
-      case 2:
-        x = x1;
-        y = y0 + r + u;
-        phi = M_PI / 2;
-        break;
-      case 4:
-        x = x1 - r - u;
-        y = y1;
-        phi = M_PI;
-        break;
-      case 6:
-        x = x0;
-        y = y1 - r - u;
-        phi = -M_PI / 2;
-        break;
-      default: {
-        const int c = k / 2;
-        const double cx[4] = {x1 - r, x1 - r, x0 + r, x0 + r};
-        const double cy[4] = {y0 + r, y1 - r, y1 - r, y0 + r};
-        const double start[4] = {-M_PI / 2, 0, M_PI / 2, M_PI};
-        const double t = start[c] + u / r;
-        x = cx[c] + r * std::cos(t);
-        y = cy[c] + r * std::sin(t);
-        phi = t + M_PI / 2;
-      }
-    }
-    out.emplace_back(x, y, phi);
-  }
-  return out;
+  return strata::testing::roundedRectanglePath(1.5, 1.5, 32.5, 22.5, 1.0, step, laps);
 }
 
 /// A 180-beam scan over 180° at `pose`, 15 m range, Gaussian range noise (MRPT's global
@@ -111,31 +69,15 @@ inline std::vector<mrpt::poses::CPose2D> ringPath(double step, double laps = 1.0
 inline mrpt::obs::CObservation2DRangeScan simulateScan(const mrpt::maps::COccupancyGridMap2D& grid,
                                                        const mrpt::poses::CPose2D& pose,
                                                        double rangeNoise) {
-  mrpt::obs::CObservation2DRangeScan scan;
-  scan.aperture = static_cast<float>(M_PI);
-  scan.rightToLeft = true;
-  scan.maxRange = 15.0f;
-  scan.sensorLabel = "LASER";
-  scan.sensorPose = mrpt::poses::CPose3D(0.1, 0, 0.3, 0, 0, 0);
-  grid.laserScanSimulator(scan, pose, 0.5f, 180, static_cast<float>(rangeNoise));
-  return scan;
+  return strata::testing::simulateScan(grid, pose, 15.0, rangeNoise);
 }
 
-inline void seedNoise(unsigned seed) { mrpt::random::getRandomGenerator().randomize(seed); }
+inline void seedNoise(unsigned seed) { strata::testing::seedScanNoise(seed); }
 
 /// Odometry increments with a 3 % scale error, a heading bias of 2° per metre and noise.
 inline std::vector<mrpt::poses::CPose2D> driftingOdometry(
     const std::vector<mrpt::poses::CPose2D>& path, unsigned seed) {
-  std::mt19937 rng(seed);
-  std::normal_distribution<double> nXY(0.0, 0.005), nPhi(0.0, 0.003);
-  std::vector<mrpt::poses::CPose2D> out;
-  for (std::size_t i = 1; i < path.size(); ++i) {
-    const mrpt::poses::CPose2D d = path[i] - path[i - 1];
-    const double dist = std::hypot(d.x(), d.y());
-    out.emplace_back(1.03 * d.x() + nXY(rng), 1.03 * d.y() + nXY(rng),
-                     d.phi() + 0.035 * dist + nPhi(rng));
-  }
-  return out;
+  return strata::testing::driftingOdometry(path, {1.03, 0.035, 0.005, 0.003}, seed);
 }
 
 }  // namespace strata::network_slam::testworld
