@@ -7,12 +7,13 @@ set(STRATA_MRPT_DATASETS /usr/share/mrpt/datasets)
 # Fake and broken plugin libraries (tests/fixtures), one folder each.
 set(STRATA_FIXTURE_DIR ${CMAKE_CURRENT_BINARY_DIR}/fixtures)
 
-# strata_add_test(<name> SOURCES <files...> [LIBRARIES <targets...>] [LABELS <labels...>])
+# strata_add_test(<name> SOURCES <files...> [LIBRARIES <targets...>] [LABELS <labels...>]
+#                 [PROPERTIES <ctest properties of every test case...>])
 # Label `unit` for tests that need no plugin libraries and no data; the flag SDK marks the
 # framework's own (CI's sanitizer job builds those and runs `ctest -L unit`, which skips unit
 # tests it did not build; STRATA_SANITIZE_ALL=1 builds every unit test); `integration` else.
 function(strata_add_test name)
-  cmake_parse_arguments(ARG "SDK" "" "SOURCES;LIBRARIES;LABELS" ${ARGN})
+  cmake_parse_arguments(ARG "SDK" "" "SOURCES;LIBRARIES;LABELS;PROPERTIES" ${ARGN})
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE GTest::gtest GTest::gtest_main ${ARG_LIBRARIES})
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)
@@ -26,7 +27,8 @@ function(strata_add_test name)
   if(NOT ARG_LABELS)
     set(ARG_LABELS unit)
   endif()
-  gtest_discover_tests(${name} PROPERTIES LABELS "${ARG_LABELS}" DISCOVERY_TIMEOUT 60)
+  gtest_discover_tests(${name} PROPERTIES LABELS "${ARG_LABELS}" ${ARG_PROPERTIES}
+    DISCOVERY_TIMEOUT 60)
   if("unit" IN_LIST ARG_LABELS)
     set_property(GLOBAL APPEND PROPERTY STRATA_UNIT_TESTS ${name})
   endif()

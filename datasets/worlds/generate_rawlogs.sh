@@ -1,24 +1,41 @@
 #!/bin/sh
 # Generate the default simulated rawlogs of both worlds (nothing binary is committed):
-#   datasets/worlds/generate_rawlogs.sh [BUILD_DIR] [OUT_DIR]
+#   datasets/worlds/generate_rawlogs.sh [BUILD_DIR] [OUT_DIR] [NAME ...]
 # BUILD_DIR holds bin/strata and the plugins (default: build next to the repository's root);
 # OUT_DIR receives office_acquisition.rawlog.gz, office_test.rawlog.gz and
 # campus_acquisition.rawlog.gz with their run folders (default: datasets/worlds/generated).
+# NAMEs pick some of them (office_acquisition office_test campus_acquisition; default: all).
+# A rawlog newer than its world file, its simulate config and the strata command is kept.
 set -eu
 here=$(cd "$(dirname "$0")" && pwd)
 build=${1:-$here/../../build}
 out=${2:-$here/generated}
+[ $# -gt 2 ] && shift 2 || set --
+names=${*:-office_acquisition office_test campus_acquisition}
 strata="$build/bin/strata"
 if [ ! -x "$strata" ]; then
   echo "generate_rawlogs.sh: no strata command at $strata (build first, or pass BUILD_DIR)" >&2
   exit 2
 fi
 mkdir -p "$out"
-"$strata" run "$here/office_simulate.ini" -o "$out/office_acquisition" --overwrite
-"$strata" run "$here/office_simulate.ini" -o "$out/office_test" --overwrite \
-  --set sim.route=test --set log.file=office_test.rawlog.gz
-"$strata" run "$here/campus_simulate.ini" -o "$out/campus_acquisition" --overwrite
-for r in office_acquisition office_test campus_acquisition; do
-  cp "$out/$r/log/$r.rawlog.gz" "$out/$r.rawlog.gz"
+up_to_date() { # rawlog world ini
+  [ -f "$1" ] && [ "$1" -nt "$2" ] && [ "$1" -nt "$3" ] && [ "$1" -nt "$strata" ]
+}
+for r in $names; do
+  case $r in
+    office_acquisition) ini=office_simulate.ini world=office.world set="" ;;
+    office_test) ini=office_simulate.ini world=office.world
+      set="--set sim.route=test --set log.file=office_test.rawlog.gz" ;;
+    campus_acquisition) ini=campus_simulate.ini world=campus.world set="" ;;
+    *) echo "generate_rawlogs.sh: unknown rawlog '$r' (office_acquisition, office_test," \
+         "campus_acquisition)" >&2; exit 2 ;;
+  esac
+  if up_to_date "$out/$r.rawlog.gz" "$here/$world" "$here/$ini"; then
+    echo "kept $out/$r.rawlog.gz (up to date)"
+    continue
+  fi
+  # shellcheck disable=SC2086
+  "$strata" run "$here/$ini" -o "$out/$r" --overwrite $set
+  mv "$out/$r/log/$r.rawlog.gz" "$out/$r.rawlog.gz"
   echo "wrote $out/$r.rawlog.gz (ray labels, ground truth and camera model in $out/$r/sim)"
 done
