@@ -1,0 +1,309 @@
+#include "plugin.h"
+
+#include "grid_io.h"  // occupancy_grid_2d's .gridmap.gz writer
+#include "render.h"   // grid_astar's zone picture
+
+#include <strata/errors.h>
+#include <strata/outputs.h>
+#include <strata/registry.h>
+
+#include <mrpt/obs/CObservation2DRangeScan.h>
+
+#include <cmath>
+#include <cstdio>
+#include <stdexcept>
+
+namespace strata::colored_2d_map {
+
+namespace {
+
+bool finitePose(const mrpt::poses::CPose3D& p) {
+  return std::isfinite(p.x()) && std::isfinite(p.y()) && std::isfinite(p.z()) &&
+         std::isfinite(p.yaw()) && std::isfinite(p.pitch()) && std::isfinite(p.roll());
+}
+
+Pose toPose2D(const mrpt::poses::CPose3D& p) { return Pose(p.x(), p.y(), p.yaw()); }
+
+}  // namespace
+
+ParamSchema ColoredMapMapper::schema() {
+  ParamSchema s;
+  const GridParams g;
+  const grid_astar::CostParams c;
+  const ColoredMapImageOptions im;
+  s.string("landmark_label", "LANDMARK_SCAN")
+      .describe("Sensor label of the virtual landmark scan (red points; virtual_scans' default)");
+  s.string("obstacle_label", "OBSTACLE_SCAN")
+      .describe("Sensor label of the virtual obstacle scan (blue points, the grid map)");
+  s.string("product", "grid")
+      .describe("The grid map is published as <instance>.<product> (COccupancyGridMap2D)");
+  s.real("resolution", g.resolution).unitIs("m").range(0.001, 100).describe("Grid cell size");
+  s.real("max_range", g.maxRange)
+      .unitIs("m")
+      .range(0, 1000)
+      .describe(
+          "Obstacle-scan rays sweep drivable cells up to this distance (to the obstacle point "
+          "when nearer); farther obstacle points still mark their cells");
+  s.boolean("sweep_without_obstacle", g.sweepWithoutHit)
+      .describe("Rays that found no obstacle sweep drivable cells up to max_range");
+  s.integer("min_hits", g.minHits)
+      .range(1, 1000000)
+      .describe("Obstacle points a cell needs to be an obstacle cell");
+  s.integer("min_passes", g.minPasses)
+      .range(1, 1000000)
+      .describe("Ray passes a cell (not an obstacle) needs to be drivable; else it is unknown");
+  s.real("margin", g.margin)
+      .unitIs("m")
+      .range(0, 1000)
+      .describe("Unknown border of the grid around everything swept or hit");
+  s.integer("max_cells", static_cast<long long>(g.maxCells))
+      .range(1, 4e9)
+      .describe("A grid larger than this is a data error (a pose far off); 5e7 cells ~ 250 MB");
+  s.real("robot_radius", c.robotRadius)
+      .unitIs("m")
+      .range(0, 100)
+      .describe("grid.png: safe zone around obstacle cells (as grid_astar's robot_radius)");
+  s.real("avoid_zone", c.avoidWidth)
+      .unitIs("m")
+      .range(0, 100)
+      .describe("grid.png: width of the avoid band beyond the safe zone (as grid_astar's)");
+  s.choice("unknown", "avoid", {"lethal", "avoid", "free"})
+      .describe("grid.png: unknown cells as grid_astar's `unknown` (lethal ones are inflated)");
+  s.integer("publish_every", 0)
+      .range(0, 1000000)
+      .describe(
+          "Also publish the grid during the run after every this many new nodes (0: only in "
+          "finalize, at the final poses)");
+  s.real("png_pixels_per_metre", im.pixelsPerMetre)
+      .unitIs("px/m")
+      .range(0.1, 1000)
+      .describe("colored_map.png scale");
+  s.integer("png_point_pixels", im.pointPixels)
+      .range(1, 20)
+      .describe("colored_map.png: side of the square per landmark / obstacle point");
+  s.integer("png_cell_pixels", 2).range(1, 16).describe("grid.png: pixels per grid cell");
+  return s;
+}
+
+void ColoredMapMapper::configure(const Params& params) {
+  const std::string& file = context().configFile;
+  const std::string& section = params.instance();
+  landmarkLabel_ = params.getString("landmark_label");
+  obstacleLabel_ = params.getString("obstacle_label");
+  if (landmarkLabel_.empty() || obstacleLabel_.empty() || landmarkLabel_ == obstacleLabel_)
+    throw ConfigError(file, section, landmarkLabel_.empty() ? "landmark_label" : "obstacle_label",
+                      "landmark_label and obstacle_label must be two different, non-empty labels");
+  const std::string product = params.getString("product");
+  if (product.empty())
+    throw ConfigError(file, section, "product", "must name the product, e.g. product = grid");
+  productName_ = context().instance + "." + product;
+
+  gridParams_.resolution = params.getReal("resolution");
+  gridParams_.maxRange = params.getReal("max_range");
+  gridParams_.sweepWithoutHit = params.getBool("sweep_without_obstacle");
+  gridParams_.minHits = static_cast<int>(params.getInt("min_hits"));
+  gridParams_.minPasses = static_cast<int>(params.getInt("min_passes"));
+  gridParams_.margin = params.getReal("margin");
+  gridParams_.maxCells = static_cast<double>(params.getInt("max_cells"));
+  if (const std::string why = gridParams_.check(); !why.empty())
+    throw ConfigError(file, section, "", why);
+
+  costParams_.robotRadius = params.getReal("robot_radius");
+  costParams_.avoidWidth = params.getReal("avoid_zone");
+  const std::string unknown = params.getString("unknown");
+  costParams_.unknown = unknown == "lethal" ? grid_astar::UnknownPolicy::Lethal
+                        : unknown == "free" ? grid_astar::UnknownPolicy::Free
+                                            : grid_astar::UnknownPolicy::Avoid;
+  publishEvery_ = params.getInt("publish_every");
+  imageOptions_.pixelsPerMetre = params.getReal("png_pixels_per_metre");
+  imageOptions_.pointPixels = static_cast<int>(params.getInt("png_point_pixels"));
+  gridCellPixels_ = static_cast<int>(params.getInt("png_cell_pixels"));
+}
+
+std::vector<ProductDecl> ColoredMapMapper::provides() const {
+  return {ProductDecl::of<mrpt::maps::COccupancyGridMap2D>(productName_, "COccupancyGridMap2D")};
+}
+
+void ColoredMapMapper::followTrajectory(const Trajectory& trajectory, bool force) {
+  if (!force && seenRevision_ && *seenRevision_ == trajectory.revision()) return;
+  if (seenRevision_ && *seenRevision_ != trajectory.revision()) ++revisionsFollowed_;
+  seenRevision_ = trajectory.revision();
+  for (const auto& n : map_.nodes()) {
+    const auto e = trajectory.entryOf(n.frame);
+    if (!e) continue;
+    const auto& pose = trajectory.poses()[*e].pose;
+    if (!finitePose(pose)) continue;  // keep the last finite pose
+    posesRevised_ += map_.setPose(n.frame, toPose2D(pose)) && n.hasPose;
+  }
+}
+
+void ColoredMapMapper::process(const Frame& frame, const Trajectory& trajectory) {
+  ++frames_;
+  followTrajectory(trajectory, false);
+  const auto landmark = frame.find<mrpt::obs::CObservation2DRangeScan>(landmarkLabel_);
+  const auto obstacle = frame.find<mrpt::obs::CObservation2DRangeScan>(obstacleLabel_);
+  if (!landmark && !obstacle) {
+    ++framesWithoutScans_;
+    return;
+  }
+  NodeScans node;
+  node.frame = frame.index;
+  std::optional<mrpt::poses::CPose3D> pose;
+  if (const auto e = trajectory.entryOf(frame.index)) pose = trajectory.poses()[*e].pose;
+  if (!pose && frame.pose) pose = *frame.pose;
+  if (pose) {
+    if (!finitePose(*pose))
+      throw DataError(frame.sourceRecord, frame.index,
+                      "the robot pose of this frame is not finite (NaN or infinite)");
+    node.hasPose = true;
+    node.pose = toPose2D(*pose);
+  } else {
+    ++nodesWithoutPose_;
+  }
+  const std::string* converting = &landmarkLabel_;
+  try {
+    ScanConversion st;
+    if (landmark) {
+      node.landmarks = scanPointsInRobotFrame(*landmark, &st);
+      node.hasLandmarkScan = true;
+      raysRejected_ += st.nonFinite;
+      ++landmarkScans_;
+    }
+    converting = &obstacleLabel_;
+    if (obstacle) {
+      obstacleRaysInRobotFrame(*obstacle, node.obstacleOrigin, node.obstacleRays, &st);
+      node.hasObstacleScan = true;
+      raysRejected_ += st.nonFinite;
+      ++obstacleScans_;
+    }
+  } catch (const std::invalid_argument& e) {
+    throw DataError(frame.sourceRecord, frame.index,
+                    "virtual scan '" + *converting + "': " + e.what());
+  }
+  const Box nodeBox = nodeReach(node, gridParams_);
+  Box grown = reach_;
+  grown.add(nodeBox);
+  if (cellsFor(grown, gridParams_) > gridParams_.maxCells) {
+    char buf[256];
+    std::snprintf(buf, sizeof buf,
+                  "this node would grow the grid to %.3g cells (x %.1f..%.1f, y %.1f..%.1f m), "
+                  "above max_cells = %.3g: is the pose right?",
+                  cellsFor(grown, gridParams_), grown.xMin, grown.xMax, grown.yMin, grown.yMax,
+                  gridParams_.maxCells);
+    throw DataError(frame.sourceRecord, frame.index, buf);
+  }
+  reach_ = grown;
+  map_.add(std::move(node));
+  if (publishEvery_ > 0 && ++nodesSincePublish_ >= static_cast<std::size_t>(publishEvery_)) {
+    publish();
+    nodesSincePublish_ = 0;
+  }
+}
+
+void ColoredMapMapper::trajectoryFinal(const Trajectory& trajectory) {
+  followTrajectory(trajectory, true);
+}
+
+void ColoredMapMapper::publish() {
+  try {
+    grid_ = buildObstacleGrid(map_, gridParams_);
+  } catch (const std::length_error& e) {
+    throw DataError(context().instance, DataError::kNoRecord, e.what());
+  }
+  published_ = toOccupancyGrid(*grid_);
+  context().products->put(productName_, published_, context().instance);
+  ++publications_;
+}
+
+void ColoredMapMapper::finalize() {
+  publish();
+  costGrid_ = grid_astar::CostGrid::fromClasses(grid_->classes, grid_->width, grid_->height,
+                                                grid_->resolution, grid_->xMin(), grid_->yMin(),
+                                                costParams_);
+}
+
+void ColoredMapMapper::save() {
+  if (!costGrid_) finalize();
+  const std::string dir = context().outputDir;
+  const auto landmarks = map_.landmarkPoints();
+  const auto obstacles = map_.obstaclePoints();
+  const auto nodes = map_.nodePositions();
+  writeTextFile(joinPath(dir, "landmarks.txt"), pointsText(landmarks));
+  writeTextFile(joinPath(dir, "obstacles.txt"), pointsText(obstacles));
+  writeTextFile(joinPath(dir, "nodes.txt"), pointsText(nodes));
+
+  ColoredMapImageOptions im = imageOptions_;
+  char caption[200];
+  std::snprintf(caption, sizeof caption, "%s: Colored 2D map, %zu nodes%s",
+                context().instance.c_str(), nodes.size(),
+                revisionsFollowed_ ? ", at the revised poses" : "");
+  im.caption = caption;
+  const auto picture = renderColoredMap(landmarks, obstacles, nodes, im);
+  const std::string mapPng = joinPath(dir, "colored_map.png");
+  writeAtomically(mapPng, [&](const std::string& tmp) {
+    if (!picture.saveToFile(tmp)) throw OutputError(mapPng, "cannot write the PNG");
+  });
+
+  occupancy_grid_2d::saveGridmapGz(*published_, joinPath(dir, "grid.gridmap.gz"));
+  // grid_astar's renderer marks a start and a goal: here the first and the last node.
+  const Point first = nodes.empty() ? Point(costGrid_->xMin(), costGrid_->yMin()) : nodes.front();
+  const Point last = nodes.empty() ? first : nodes.back();
+  std::snprintf(caption, sizeof caption,
+                "%s: grid from %zu obstacle points; start/goal marks = first/last node",
+                productName_.c_str(), grid_->hitPoints);
+  const auto gridPicture =
+      grid_astar::renderPlan(*costGrid_, nullptr, first, last, gridCellPixels_, caption);
+  const std::string gridPng = joinPath(dir, "grid.png");
+  writeAtomically(gridPng, [&](const std::string& tmp) {
+    if (!gridPicture.saveToFile(tmp)) throw OutputError(gridPng, "cannot write the PNG");
+  });
+}
+
+Report ColoredMapMapper::report() const {
+  Report r;
+  r.texts["product"] = productName_;
+  r.texts["outputs"] =
+      "landmarks.txt obstacles.txt nodes.txt colored_map.png grid.gridmap.gz grid.png";
+  r.numbers["frames"] = static_cast<double>(frames_);
+  r.numbers["frames_without_scans"] = static_cast<double>(framesWithoutScans_);
+  r.numbers["nodes"] = static_cast<double>(map_.nodes().size());
+  r.numbers["nodes_with_pose"] = static_cast<double>(map_.nodesWithPose());
+  r.numbers["landmark_scans"] = static_cast<double>(landmarkScans_);
+  r.numbers["obstacle_scans"] = static_cast<double>(obstacleScans_);
+  r.numbers["rays_rejected"] = static_cast<double>(raysRejected_);
+  r.numbers["revisions_followed"] = static_cast<double>(revisionsFollowed_);
+  r.numbers["node_poses_revised"] = static_cast<double>(posesRevised_);
+  r.numbers["publications"] = static_cast<double>(publications_);
+  std::size_t lm = 0;
+  for (const auto& n : map_.nodes()) lm += n.hasPose ? n.landmarks.size() : 0;
+  r.numbers["landmark_points"] = static_cast<double>(lm);
+  if (grid_) {
+    const auto& g = *grid_;
+    r.numbers["obstacle_points"] = static_cast<double>(g.hitPoints);
+    r.numbers["cells_x"] = g.width;
+    r.numbers["cells_y"] = g.height;
+    r.numbers["x_min_m"] = g.xMin();
+    r.numbers["y_min_m"] = g.yMin();
+    r.numbers["x_max_m"] = g.xMax();
+    r.numbers["y_max_m"] = g.yMax();
+    r.numbers["cells_obstacle"] = static_cast<double>(g.obstacleCells);
+    r.numbers["cells_drivable"] = static_cast<double>(g.drivableCells);
+    r.numbers["cells_unknown"] = static_cast<double>(g.unknownCells);
+    r.numbers["rays_swept"] = static_cast<double>(g.sweptRays);
+  }
+  if (costGrid_) {
+    r.numbers["cells_safe_zone"] = static_cast<double>(costGrid_->count(grid_astar::Zone::Safe));
+    r.numbers["cells_avoid_zone"] = static_cast<double>(costGrid_->count(grid_astar::Zone::Avoid));
+  }
+  if (frames_ > 0 && map_.nodes().empty())
+    r.texts["warning"] = "no frame had a scan labelled '" + landmarkLabel_ + "' or '" +
+                         obstacleLabel_ + "': the map and the grid are empty";
+  return r;
+}
+
+}  // namespace strata::colored_2d_map
+
+STRATA_EXPORT_PLUGINS(strata::pluginEntry<strata::colored_2d_map::ColoredMapMapper>(
+    "colored_2d_map", "1.0.0",
+    "Colored 2D map (landmark, obstacle and node points) and its obstacle/drivable/unknown "
+    "grid for planners, re-placed at revised poses"))
