@@ -1,0 +1,254 @@
+// The Colored 2D map of the simulated campus through the `strata` command (sim_robot's rotating
+// laser -> virtual_scans -> colored_2d_map at the true poses, campus_colored_map.ini), scored
+// against the world's true 2D occupancy (sim_world's occupancy.h):
+// - obstacle cells vs. the cells whose column holds a solid between H_min (0.15 m, virtual_scans'
+//   smallest obstacle) and the robot's height (1.25 m) above the ground: precision, recall;
+// - no obstacle cell under the canopies or the monument's cross bar (solids only above the
+//   robot), while the robot's rays did sweep those cells;
+// - drivable cells that are truly occupied.
+#include "occupancy.h"
+#include "route.h"
+#include "world_parser.h"
+
+#include <mrpt/io/CFileGZInputStream.h>
+#include <mrpt/maps/COccupancyGridMap2D.h>
+#include <mrpt/serialization/CArchive.h>
+
+#include <gtest/gtest.h>
+
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+namespace {
+
+namespace fs = std::filesystem;
+using namespace strata::sim_world;
+
+std::string readFile(const fs::path& p) {
+  std::ifstream in(p);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+std::vector<std::pair<double, double>> readPoints(const fs::path& p) {
+  std::vector<std::pair<double, double>> out;
+  std::ifstream in(p);
+  double x, y;
+  while (in >> x >> y) out.push_back({x, y});
+  return out;
+}
+
+struct RunResult {
+  int exitCode = -1;
+  fs::path dir, out;
+  std::string log;
+};
+
+RunResult runCampus(const std::string& name, const std::string& extra) {
+  RunResult r;
+  r.dir = fs::temp_directory_path() / ("strata-cmap-" + name + "-" + std::to_string(::getpid()));
+  fs::remove_all(r.dir);
+  fs::create_directories(r.dir);
+  r.out = r.dir / "run";
+  const std::string cmd = std::string(STRATA_CLI) + " run " + STRATA_SOURCE_DIR +
+                          "/tests/plugins/colored_2d_map/campus_colored_map.ini -o " +
+                          r.out.string() + " " + extra + " > " + (r.dir / "log.txt").string() +
+                          " 2>&1";
+  const int status = std::system(cmd.c_str());
+  r.exitCode = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  r.log = readFile(r.dir / "log.txt");
+  return r;
+}
+
+mrpt::maps::COccupancyGridMap2D loadGrid(const fs::path& p) {
+  mrpt::maps::COccupancyGridMap2D g;
+  mrpt::io::CFileGZInputStream in(p.string());
+  mrpt::serialization::archiveFrom(in) >> g;
+  return g;
+}
+
+/// Figures of a grid against the truth, cells aligned (both from the grid's corner).
+struct Score {
+  std::size_t obstacle = 0, obstacleExact = 0, obstacleNear = 0;
+  std::size_t visibleTrue = 0, visibleFound = 0;
+  std::size_t drivable = 0, drivableOccupied = 0;
+  std::size_t drivableOccupiedByClass[256] = {};
+  std::size_t unguardedByClass[256] = {};
+  std::size_t drivableOccupiedUnguarded = 0;  ///< farther than 4 cells from an obstacle cell
+  std::size_t overheadOnly = 0, overheadSwept = 0, overheadObstacle = 0;
+  double precisionExact() const { return obstacle ? double(obstacleExact) / obstacle : 0; }
+  double precision() const { return obstacle ? double(obstacleNear) / obstacle : 0; }
+  double recall() const { return visibleTrue ? double(visibleFound) / visibleTrue : 0; }
+};
+
+Score score(const mrpt::maps::COccupancyGridMap2D& grid, const World& world, double hMin,
+            double robotHeight) {
+  const double res = grid.getResolution();
+  const double x0 = grid.getXMin(), y0 = grid.getYMin();
+  const int w = static_cast<int>(grid.getSizeX()), h = static_cast<int>(grid.getSizeY());
+  const double x1 = x0 + w * res, y1 = y0 + h * res;
+  const CellGrid2D low = trueOccupancy2D(world, x0, y0, x1, y1, res, hMin, robotHeight, true);
+  ClassMask overheadClasses;
+  overheadClasses.include.fill(false);
+  overheadClasses.include[kVegetation] = overheadClasses.include[kOverhang] = true;
+  const CellGrid2D high =
+      trueOccupancy2D(world, x0, y0, x1, y1, res, robotHeight, 20.0, true, overheadClasses);
+  EXPECT_EQ(low.nx, w);
+  EXPECT_EQ(low.ny, h);
+
+  auto pOcc = [&](int cx, int cy) { return 1.0 - grid.getCell(cx, cy); };
+  auto isObstacle = [&](int cx, int cy) { return pOcc(cx, cy) > 0.65; };
+  auto isDrivable = [&](int cx, int cy) { return pOcc(cx, cy) < 0.4; };
+  auto trulyLow = [&](int cx, int cy) {
+    return cx >= 0 && cy >= 0 && cx < w && cy < h && low.at(cx, cy) != kNone;
+  };
+  auto lowWithin = [&](int cx, int cy, int r) {
+    for (int dy = -r; dy <= r; ++dy)
+      for (int dx = -r; dx <= r; ++dx)
+        if (trulyLow(cx + dx, cy + dy)) return true;
+    return false;
+  };
+  auto obstacleWithin = [&](int cx, int cy, int r) {
+    for (int dy = -r; dy <= r; ++dy)
+      for (int dx = -r; dx <= r; ++dx) {
+        const int x = cx + dx, y = cy + dy;
+        if (x >= 0 && y >= 0 && x < w && y < h && isObstacle(x, y)) return true;
+      }
+    return false;
+  };
+
+  Score s;
+  for (int cy = 0; cy < h; ++cy)
+    for (int cx = 0; cx < w; ++cx) {
+      const bool obstacle = isObstacle(cx, cy), drivable = isDrivable(cx, cy);
+      const bool trueLow = trulyLow(cx, cy);
+      if (obstacle) {
+        ++s.obstacle;
+        s.obstacleExact += trueLow;
+        s.obstacleNear += lowWithin(cx, cy, 1);
+      }
+      if (drivable) {
+        ++s.drivable;
+        s.drivableOccupied += trueLow;
+        if (trueLow) {
+          ++s.drivableOccupiedByClass[low.at(cx, cy)];
+          if (!obstacleWithin(cx, cy, 4)) {
+            ++s.drivableOccupiedUnguarded;
+            ++s.unguardedByClass[low.at(cx, cy)];
+          }
+        }
+      }
+      // A visible true surface: a truly occupied cell beside (4-neighbour) a truly free cell
+      // the robot's rays swept (drivable in our grid).
+      if (trueLow) {
+        bool visible = false;
+        const int nb[4][2] = {{1, 0}, {-1, 0}, {0, 1}, {0, -1}};
+        for (const auto& d : nb) {
+          const int x = cx + d[0], y = cy + d[1];
+          if (x >= 0 && y >= 0 && x < w && y < h && !trulyLow(x, y) && isDrivable(x, y))
+            visible = true;
+        }
+        if (visible) {
+          ++s.visibleTrue;
+          s.visibleFound += obstacleWithin(cx, cy, 1);
+        }
+      }
+      // Under a canopy or the cross bar, with nothing lower than the robot within 2 cells.
+      if (high.at(cx, cy) != kNone && !lowWithin(cx, cy, 2)) {
+        ++s.overheadOnly;
+        s.overheadSwept += drivable;
+        s.overheadObstacle += obstacle;
+      }
+    }
+  return s;
+}
+
+void print(const std::string& what, const Score& s) {
+  std::printf(
+      "%s: %zu obstacle cells; precision %.4f (exact cell %.4f); recall of the visible true "
+      "surface %.4f (%zu / %zu); drivable %zu, truly occupied %zu (%.4f %%); overhead-only "
+      "cells %zu, swept %zu, obstacle %zu\n",
+      what.c_str(), s.obstacle, s.precision(), s.precisionExact(), s.recall(), s.visibleFound,
+      s.visibleTrue, s.drivable, s.drivableOccupied,
+      s.drivable ? 100.0 * s.drivableOccupied / s.drivable : 0.0, s.overheadOnly, s.overheadSwept,
+      s.overheadObstacle);
+  std::printf("drivable but truly occupied, by class:");
+  for (int c = 0; c < 256; ++c)
+    if (s.drivableOccupiedByClass[c])
+      std::printf(" %s %zu", className(static_cast<ClassId>(c)), s.drivableOccupiedByClass[c]);
+  std::printf("; farther than 4 cells from an obstacle cell: %zu (", s.drivableOccupiedUnguarded);
+  for (int c = 0; c < 256; ++c)
+    if (s.unguardedByClass[c])
+      std::printf(" %s %zu", className(static_cast<ClassId>(c)), s.unguardedByClass[c]);
+  std::printf(" )\n");
+}
+
+}  // namespace
+
+TEST(ColoredMapCampus, ObstacleCellsAgreeWithTheTrueLowOccupancy) {
+  const World world = loadWorld(std::string(STRATA_SOURCE_DIR) + "/datasets/worlds/campus.world");
+  // The whole route (63 positions, a few seconds): it passes under the south tree's canopy and
+  // the monument's cross bar.
+  const RunResult r = runCampus("gt", "");
+  ASSERT_EQ(r.exitCode, 0) << r.log;
+  const fs::path dir = r.out / "cmap";
+  for (const char* f : {"landmarks.txt", "obstacles.txt", "nodes.txt", "colored_map.png",
+                        "grid.gridmap.gz", "grid.png"})
+    ASSERT_TRUE(fs::exists(dir / f)) << f;
+  const auto grid = loadGrid(dir / "grid.gridmap.gz");
+  EXPECT_NEAR(grid.getResolution(), 0.1, 1e-6);
+  const Score s = score(grid, world, 0.15, world.robot.height);
+  print("campus, true poses", s);
+
+  EXPECT_GT(s.obstacle, 3000u);
+  EXPECT_GT(s.precision(), 0.995);
+  EXPECT_GT(s.precisionExact(), 0.9);
+  EXPECT_GT(s.recall(), 0.9);
+  // Drivable cells that hold a solid: measured 0.94 %, mostly the porous bikes and bushes (rays
+  // pass between spokes and leaves) and the curbs (0.12 m high at their centre, more than
+  // H_min above the sloped ground at one end); only 57 cells lie beyond the robot's radius
+  // (0.4 m) from every obstacle cell: slivers of car sides seen at grazing incidence.
+  EXPECT_LT(static_cast<double>(s.drivableOccupied), 0.015 * s.drivable);
+  EXPECT_LT(s.drivableOccupiedUnguarded, 100u);
+  // The canopies and the cross bar were in view and swept under, yet gave no obstacle cell.
+  EXPECT_GT(s.overheadSwept, 1000u);
+  EXPECT_EQ(s.overheadObstacle, 0u);
+
+  // Fig. 8 left: the nodes are the route's positions; the cross bar is a landmark
+  // ("the cross bar of the steel monument ... is used as a natural landmark", Sec. IV-A) but no
+  // obstacle.
+  const auto nodes = readPoints(dir / "nodes.txt");
+  const Route* route = world.route("acquisition");
+  ASSERT_TRUE(route);
+  const auto positions = samplePositions(*route);
+  ASSERT_EQ(nodes.size(), positions.size());
+  for (std::size_t i = 0; i < nodes.size(); ++i) {
+    EXPECT_NEAR(nodes[i].first, positions[i].x, 2e-3) << i;
+    EXPECT_NEAR(nodes[i].second, positions[i].y, 2e-3) << i;
+  }
+  std::size_t crossbarLandmarks = 0, crossbarObstacles = 0;
+  auto underCrossbar = [](double x, double y) {  // between the posts (y 29.85 .. 32.15)
+    return std::abs(x - 30.0) < 0.15 && y > 29.95 && y < 32.05;
+  };
+  for (const auto& p : readPoints(dir / "landmarks.txt"))
+    crossbarLandmarks += underCrossbar(p.first, p.second);
+  for (const auto& p : readPoints(dir / "obstacles.txt"))
+    crossbarObstacles += underCrossbar(p.first, p.second);
+  std::printf("cross bar: %zu landmark points, %zu obstacle points\n", crossbarLandmarks,
+              crossbarObstacles);
+  EXPECT_GT(crossbarLandmarks, 0u);
+  EXPECT_EQ(crossbarObstacles, 0u);
+  fs::remove_all(r.dir);
+}
