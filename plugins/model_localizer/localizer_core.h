@@ -1,0 +1,105 @@
+/// @file localizer_core.h
+/// The localization of the indoor paper (Sec. VII) on plain inputs: the local 3D map of the last
+/// frames chained by odometry, geometric matching of every candidate point, then appearance
+/// matching of the candidates kept after the geometry.
+#pragma once
+
+#include "geometry_matching.h"
+#include "model_files.h"
+#include "table1.h"
+#include "texture_matching.h"
+
+#include <strata/camera_models.h>
+
+#include <deque>
+#include <optional>
+#include <vector>
+
+namespace strata::model_localizer {
+
+/// A planar pose (metres, radians).
+struct Pose2 {
+  double x = 0, y = 0, yaw = 0;
+};
+
+/// a (+) b.
+Pose2 compose(const Pose2& a, const Pose2& b);
+/// a^-1.
+Pose2 inverse(const Pose2& a);
+
+/// The local 3D map of the test data (Sec. VII: "a local 3D map from several (currently, 10)
+/// consecutive data of omnidirectional stereo and LRF"): the points of the last `frames`
+/// frames, each in its own robot frame, brought into the newest frame's robot frame through
+/// the odometry increments between them.
+class LocalMapBuilder {
+ public:
+  explicit LocalMapBuilder(std::size_t frames = 10) : frames_(frames) {}
+  /// Add a frame: its points (its robot frame) and the odometry increment from the previous
+  /// frame to it (robot frame of the previous one; ignored for the first frame).
+  void push(std::vector<LocalPoint> points, const Pose2& increment);
+  /// Every kept point in the newest frame's robot frame.
+  std::vector<LocalPoint> points() const;
+  std::size_t size() const { return entries_.size(); }
+  void clear() { entries_.clear(); }
+
+ private:
+  struct Entry {
+    Pose2 odometry;  ///< integrated odometry of the frame
+    std::vector<LocalPoint> points;
+  };
+  std::size_t frames_;
+  std::deque<Entry> entries_;
+};
+
+/// Geometry (and, when computed, texture) score of one candidate for one frame.
+struct CandidateResult {
+  std::size_t candidate = 0;
+  GeometryMatch geometry;
+  std::optional<TextureMatch> texture;
+};
+
+struct LocalizerOptions {
+  GeometryOptions geometry;
+  TextureOptions texture;
+  /// (candidates, kept) pairs whose kept candidates get a texture score: the localizer's own
+  /// configuration and every evaluated Table I row.
+  std::vector<TableRowSpec> textureRows;
+};
+
+/// The test image of one frame for the appearance matching.
+struct FrameImage {
+  const RgbImage* image = nullptr;  ///< upper panorama
+  CylindricalPanorama camera;
+  double cameraHeight = 1.3;  ///< upper camera centre above the floor (m)
+};
+
+class ModelLocalizerCore {
+ public:
+  /// Precomputes every candidate's distance distribution (std::invalid_argument when the model
+  /// has no candidate).
+  ModelLocalizerCore(Model model, LocalizerOptions options);
+
+  const Model& model() const { return model_; }
+  const LocalizerOptions& options() const { return options_; }
+  const DistanceDistribution& candidateDistribution(std::size_t i) const { return dists_.at(i); }
+
+  /// Score every candidate against the local map's distribution; texture scores for the union
+  /// of the candidates kept by `options.textureRows` when `image` has one.
+  std::vector<CandidateResult> scoreFrame(const DistanceDistribution& local,
+                                          const FrameImage& image) const;
+
+  /// Of `results` (one per candidate, in candidate order), the chosen candidate index for a
+  /// (candidates, kept) configuration: the best texture among the best `kept` by geometry.
+  std::size_t choose(const std::vector<CandidateResult>& results, const TableRowSpec& row) const;
+
+ private:
+  Model model_;
+  LocalizerOptions options_;
+  std::vector<DistanceDistribution> dists_;
+};
+
+/// The per-candidate CSV rows of one frame (distance to truth from `truth`).
+std::vector<CandidateScore> toScores(std::size_t frame, const Pose2& truth, const Model& model,
+                                     const std::vector<CandidateResult>& results);
+
+}  // namespace strata::model_localizer
