@@ -56,16 +56,15 @@ struct RunResult {
   std::string log;
 };
 
-RunResult runCampus(const std::string& name, const std::string& extra) {
+RunResult runCampus(const std::string& name, const std::string& config, const std::string& extra) {
   RunResult r;
   r.dir = fs::temp_directory_path() / ("strata-cmap-" + name + "-" + std::to_string(::getpid()));
   fs::remove_all(r.dir);
   fs::create_directories(r.dir);
   r.out = r.dir / "run";
   const std::string cmd = std::string(STRATA_CLI) + " run " + STRATA_SOURCE_DIR +
-                          "/tests/plugins/colored_2d_map/campus_colored_map.ini -o " +
-                          r.out.string() + " " + extra + " > " + (r.dir / "log.txt").string() +
-                          " 2>&1";
+                          "/tests/plugins/colored_2d_map/" + config + " -o " + r.out.string() +
+                          " " + extra + " > " + (r.dir / "log.txt").string() + " 2>&1";
   const int status = std::system(cmd.c_str());
   r.exitCode = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
   r.log = readFile(r.dir / "log.txt");
@@ -201,7 +200,7 @@ TEST(ColoredMapCampus, ObstacleCellsAgreeWithTheTrueLowOccupancy) {
   const World world = loadWorld(std::string(STRATA_SOURCE_DIR) + "/datasets/worlds/campus.world");
   // The whole route (63 positions, a few seconds): it passes under the south tree's canopy and
   // the monument's cross bar.
-  const RunResult r = runCampus("gt", "");
+  const RunResult r = runCampus("gt", "campus_colored_map.ini", "");
   ASSERT_EQ(r.exitCode, 0) << r.log;
   const fs::path dir = r.out / "cmap";
   for (const char* f : {"landmarks.txt", "obstacles.txt", "nodes.txt", "colored_map.png",
@@ -250,5 +249,51 @@ TEST(ColoredMapCampus, ObstacleCellsAgreeWithTheTrueLowOccupancy) {
               crossbarObstacles);
   EXPECT_GT(crossbarLandmarks, 0u);
   EXPECT_EQ(crossbarObstacles, 0u);
+  fs::remove_all(r.dir);
+}
+
+TEST(ColoredMapCampus, FollowsTheRevisedPosesOfNetworkSlam) {
+  const World world = loadWorld(std::string(STRATA_SOURCE_DIR) + "/datasets/worlds/campus.world");
+  // Positions 0..47 (the south and east sides and the cross bar, no loop closure): the
+  // localizer's final network solution still revises every node.
+  const RunResult r =
+      runCampus("slam", "campus_colored_map_slam.ini", "--set sim.last_position=47");
+  ASSERT_EQ(r.exitCode, 0) << r.log;
+  const fs::path dir = r.out / "cmap";
+  const auto grid = loadGrid(dir / "grid.gridmap.gz");
+  const Score s = score(grid, world, 0.15, world.robot.height);
+  print("campus, network_slam poses", s);
+  const std::string json = readFile(r.out / "run.json");
+  // The localizer revised the trajectory (at least in its finalize()) and the nodes followed.
+  EXPECT_NE(json.find("\"revisions_followed\": "), std::string::npos);
+  EXPECT_EQ(json.find("\"revisions_followed\": 0"), std::string::npos) << "no revision followed";
+  const auto nodes = readPoints(dir / "nodes.txt");
+  const auto positions = samplePositions(*world.route("acquisition"));
+  ASSERT_EQ(nodes.size(), 48u);
+  double worst = 0, sum2 = 0;
+  for (std::size_t i = 0; i < nodes.size(); ++i) {
+    const double e = std::hypot(nodes[i].first - positions[i].x, nodes[i].second - positions[i].y);
+    worst = std::max(worst, e);
+    sum2 += e * e;
+  }
+  std::printf("nodes vs. true positions: rmse %.3f m, max %.3f m\n", std::sqrt(sum2 / nodes.size()),
+              worst);
+  // The nodes sit at the localizer's final poses (its trajectory, revised in finalize()).
+  std::ifstream tum(r.out / "trajectory.tum");
+  std::size_t k = 0;
+  for (std::string line; std::getline(tum, line);) {
+    if (line.empty() || line[0] == '#') continue;
+    std::istringstream in(line);
+    double t, x, y;
+    ASSERT_TRUE(in >> t >> x >> y) << line;
+    ASSERT_LT(k, nodes.size());
+    EXPECT_NEAR(nodes[k].first, x, 1e-3) << k;
+    EXPECT_NEAR(nodes[k].second, y, 1e-3) << k;
+    ++k;
+  }
+  EXPECT_EQ(k, nodes.size());
+  EXPECT_GT(s.precision(), 0.98);
+  EXPECT_GT(s.recall(), 0.85);
+  EXPECT_EQ(s.overheadObstacle, 0u);
   fs::remove_all(r.dir);
 }
