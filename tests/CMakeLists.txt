@@ -37,11 +37,12 @@ function(strata_add_test name)
   endif()
 endfunction()
 
-# Every folder below tests/framework, tests/plugins/* and tests/cli with a CMakeLists.txt.
+# Every folder below tests/framework, tests/plugins/*, tests/cli, ... with a CMakeLists.txt.
 file(GLOB strata_test_dirs LIST_DIRECTORIES true
   ${CMAKE_CURRENT_SOURCE_DIR}/framework ${CMAKE_CURRENT_SOURCE_DIR}/cli
   ${CMAKE_CURRENT_SOURCE_DIR}/fixtures ${CMAKE_CURRENT_SOURCE_DIR}/sdk
-  ${CMAKE_CURRENT_SOURCE_DIR}/configs ${CMAKE_CURRENT_SOURCE_DIR}/plugins/*)
+  ${CMAKE_CURRENT_SOURCE_DIR}/configs ${CMAKE_CURRENT_SOURCE_DIR}/system
+  ${CMAKE_CURRENT_SOURCE_DIR}/plugins/*)
 list(SORT strata_test_dirs)
 foreach(dir ${strata_test_dirs})
   get_filename_component(parent ${dir} DIRECTORY)
