@@ -8,6 +8,7 @@
 // - drivable cells that are truly occupied.
 #include "occupancy.h"
 #include "route.h"
+#include "scene.h"
 #include "world_parser.h"
 
 #include <mrpt/io/CFileGZInputStream.h>
@@ -249,6 +250,32 @@ TEST(ColoredMapCampus, ObstacleCellsAgreeWithTheTrueLowOccupancy) {
               crossbarObstacles);
   EXPECT_GT(crossbarLandmarks, 0u);
   EXPECT_EQ(crossbarObstacles, 0u);
+
+  // Fig. 8 right: grid_astar plans on the published grid (the host calls planners after the
+  // mappers' finalize()); the paths pass under the cross bar and around the rack, and the true
+  // world confirms that the robot's footprint cylinder touches nothing along them.
+  const Scene scene(world);
+  for (const char* planner : {"astar_monument", "astar_rack"}) {
+    std::ifstream csv(r.out / planner / "path.csv");
+    std::string line;
+    std::getline(csv, line);  // header
+    std::vector<std::pair<double, double>> path;
+    for (double x, y; std::getline(csv, line);)
+      if (std::sscanf(line.c_str(), "%lf,%lf", &x, &y) == 2) path.push_back({x, y});
+    ASSERT_GT(path.size(), 10u) << planner;
+    double length = 0;
+    for (std::size_t i = 1; i < path.size(); ++i)
+      length += std::hypot(path[i].first - path[i - 1].first, path[i].second - path[i - 1].second);
+    std::pair<double, double> where;
+    const bool collides = pathCollides(scene, path, world.robot, 0.05, &where);
+    std::printf("%s: %zu points, %.2f m, %s\n", planner, path.size(), length,
+                collides ? "collides" : "collision-free in the true world");
+    EXPECT_FALSE(collides) << planner << " at " << where.first << ", " << where.second;
+    if (std::string(planner) == "astar_monument")
+      EXPECT_LT(length, 20.5);  // straight along y = 31, under the cross bar, between its posts
+    else
+      EXPECT_GT(length, 10.0);  // the rack (6.7 m straight) is not driven through
+  }
   fs::remove_all(r.dir);
 }
 
