@@ -1,0 +1,283 @@
+#include "plugin.h"
+
+#include "render.h"
+
+#include <strata/errors.h>
+#include <strata/outputs.h>
+#include <strata/registry.h>
+
+#include <mrpt/maps/COccupancyGridMap2D.h>
+
+#include <chrono>
+#include <cstdio>
+
+namespace strata::ompl_planner {
+
+ParamSchema OmplPlanner::schema() {
+  ParamSchema s;
+  s.required("map", ParamType::String)
+      .describe("Grid product to plan on (COccupancyGridMap2D), e.g. grid.grid");
+  s.required("start", ParamType::Pose2D)
+      .unitIs("m, m, deg")
+      .describe("Start pose in the map frame (heading unused)");
+  s.required("goal", ParamType::Pose2D)
+      .unitIs("m, m, deg")
+      .describe("Goal pose in the map frame (heading unused)");
+  s.choice("planner", "rrt_star",
+           {"rrt_star", "prm_star", "rrt_connect", "bit_star", "informed_rrt_star"})
+      .describe("OMPL planner: RRT*, PRM*, RRT-Connect, BIT* or informed RRT*");
+  s.choice("objective", "cost", {"cost", "length"})
+      .describe("Minimise the grid cost (length x avoid/unknown cost factors) or the length");
+  // The cost grid: grid_astar's parameters, names and defaults (paper 001, III.B / IV.B).
+  s.real("robot_radius", 0.3)
+      .unitIs("m")
+      .range(0, 100)
+      .describe("Safe zone: cells whose centre is this close to an obstacle cell are lethal");
+  s.real("avoid_zone", 0.3)
+      .unitIs("m")
+      .range(0, 100)
+      .describe("Width of the avoid band beyond the safe zone (traversable at extra cost)");
+  s.real("avoid_cost", 2.0)
+      .min(0)
+      .describe("Extra cost per metre in the avoid band: its cells cost 1 + avoid_cost");
+  s.real("occupied_threshold", 0.65)
+      .range(0, 1)
+      .describe("Cells with p(occupied) above this are obstacles");
+  s.real("free_threshold", 0.4)
+      .range(0, 1)
+      .describe("Cells with p(occupied) below this are drivable; in between: unknown");
+  s.choice("unknown", "avoid", {"lethal", "avoid", "free"})
+      .describe("Unknown cells: lethal (and inflated), avoid (extra cost) or free");
+  s.real("unknown_cost", 1.0)
+      .min(0)
+      .describe("With unknown = avoid: extra cost per metre on unknown cells");
+  s.real("time_budget", 1.0)
+      .unitIs("s")
+      .range(1e-4, 3600)
+      .describe("Time for the cost grid, the reachability check and the OMPL search");
+  s.integer("max_iterations", 0)
+      .range(0, 4e9)
+      .describe(
+          "Stop the search after this many iterations (0: budget only); deterministic "
+          "for a seed when it ends the search first (not PRM*: multithreaded)");
+  s.real("range", 0)
+      .unitIs("m")
+      .range(0, 1e6)
+      .describe(
+          "Longest tree edge of RRT*, informed RRT*, RRT-Connect; 0: OMPL's default "
+          "(0.2 x map diagonal)");
+  s.real("goal_bias", 0.05).range(0, 1).describe("RRT*, informed RRT*: goal sampling probability");
+  s.real("rewire_factor", 1.1)
+      .range(1, 10)
+      .describe("RRT*, informed RRT*, BIT*: factor on the minimal asymptotically optimal radius");
+  s.integer("samples_per_batch", 100).range(1, 1000000).describe("BIT*: samples per batch");
+  s.choice("simplification", "ompl", {"ompl", "none"})
+      .describe(
+          "OMPL PathSimplifier::simplifyMax on the solution (kept only if re-checked free "
+          "and not costlier), or the planner's path");
+  s.boolean("reachability_check", true)
+      .describe("Flood-fill first: an unreachable goal is no_path at once (else timeout)");
+  s.integer("seed", 0)
+      .range(0, 4294967295.0)
+      .describe("OMPL seed for every plan; 0: the run's seed ([pipeline] seed)");
+  s.choice("ompl_log", "warn", {"none", "error", "warn", "info", "debug"})
+      .describe("OMPL's console messages during a plan");
+  s.integer("png_cell_pixels", 2).range(1, 16).describe("Pixels per grid cell in plan.png");
+  return s;
+}
+
+void OmplPlanner::configure(const Params& params) {
+  mapName_ = params.getString("map");
+  if (mapName_.empty())
+    throw ConfigError(context().configFile, params.instance(), "map",
+                      "name the grid product to plan on, e.g. map = grid.grid");
+  start_ = params.getPose2D("start").asTPose();
+  goal_ = params.getPose2D("goal").asTPose();
+  sampling_.planner = *parsePlannerType(params.getString("planner"));
+  sampling_.objective =
+      params.getString("objective") == "length" ? Objective::Length : Objective::Cost;
+  cost_.robotRadius = params.getReal("robot_radius");
+  cost_.avoidWidth = params.getReal("avoid_zone");
+  cost_.avoidCost = params.getReal("avoid_cost");
+  cost_.occupiedThreshold = params.getReal("occupied_threshold");
+  cost_.freeThreshold = params.getReal("free_threshold");
+  const std::string unknown = params.getString("unknown");
+  cost_.unknown = unknown == "lethal" ? grid_astar::UnknownPolicy::Lethal
+                  : unknown == "free" ? grid_astar::UnknownPolicy::Free
+                                      : grid_astar::UnknownPolicy::Avoid;
+  cost_.unknownCost = params.getReal("unknown_cost");
+  if (!(cost_.occupiedThreshold > 0 && cost_.occupiedThreshold < 1))
+    throw ConfigError(context().configFile, params.instance(), "occupied_threshold",
+                      "must be strictly between 0 and 1");
+  if (!(cost_.freeThreshold > 0 && cost_.freeThreshold < 1))
+    throw ConfigError(context().configFile, params.instance(), "free_threshold",
+                      "must be strictly between 0 and 1");
+  if (cost_.freeThreshold > cost_.occupiedThreshold)
+    throw ConfigError(context().configFile, params.instance(), "free_threshold",
+                      "free_threshold (" + params.values().at("free_threshold") +
+                          ") must not exceed occupied_threshold (" +
+                          params.values().at("occupied_threshold") + ")");
+  timeBudget_ = params.getReal("time_budget");
+  sampling_.maxIterations = static_cast<std::uint64_t>(params.getInt("max_iterations"));
+  sampling_.range = params.getReal("range");
+  sampling_.goalBias = params.getReal("goal_bias");
+  sampling_.rewireFactor = params.getReal("rewire_factor");
+  sampling_.samplesPerBatch = static_cast<unsigned>(params.getInt("samples_per_batch"));
+  sampling_.simplify = params.getString("simplification") == "ompl";
+  sampling_.reachabilityCheck = params.getBool("reachability_check");
+  seedParam_ = params.getInt("seed");
+  const std::string log = params.getString("ompl_log");
+  sampling_.log = log == "none"    ? OmplLog::None
+                  : log == "error" ? OmplLog::Error
+                  : log == "info"  ? OmplLog::Info
+                  : log == "debug" ? OmplLog::Debug
+                                   : OmplLog::Warn;
+  cellPixels_ = static_cast<int>(params.getInt("png_cell_pixels"));
+}
+
+std::vector<ProductDecl> OmplPlanner::needs() const {
+  return {ProductDecl::of<mrpt::maps::COccupancyGridMap2D>(mapName_, "COccupancyGridMap2D")};
+}
+
+PlanRequest OmplPlanner::configuredRequest() const {
+  PlanRequest r;
+  r.start = start_;
+  r.goal = goal_;
+  r.timeBudget = timeBudget_;
+  return r;
+}
+
+namespace {
+PlanStatus toPlanStatus(GridPlanStatus s) {
+  switch (s) {
+    case GridPlanStatus::Found:
+      return PlanStatus::Found;
+    case GridPlanStatus::NoPath:
+      return PlanStatus::NoPath;
+    case GridPlanStatus::Timeout:
+      return PlanStatus::Timeout;
+    case GridPlanStatus::InvalidStart:
+      return PlanStatus::InvalidStart;
+    case GridPlanStatus::InvalidGoal:
+      return PlanStatus::InvalidGoal;
+    case GridPlanStatus::OutsideMap:
+      return PlanStatus::OutsideMap;
+  }
+  return PlanStatus::NoPath;
+}
+}  // namespace
+
+PlanResult OmplPlanner::plan(const PlanRequest& request) {
+  using Clock = std::chrono::steady_clock;
+  const auto t0 = Clock::now();
+  const auto map =
+      context().products->get<mrpt::maps::COccupancyGridMap2D>(mapName_, context().instance);
+  if (!grid_) grid_.emplace();
+  grid_->update(*map, cost_);
+  costGridSeconds_ = std::chrono::duration<double>(Clock::now() - t0).count();
+  // Every plan of this instance uses the same seed: the same request on the same map gives the
+  // same path (when max_iterations ends the search) however many plans ran before.
+  const std::uint64_t seed64 =
+      seedParam_ > 0 ? static_cast<std::uint64_t>(seedParam_) : context().seed;
+  SamplingParams p = sampling_;
+  p.seed = static_cast<std::uint32_t>(seed64 ^ (seed64 >> 32));
+  if (p.seed == 0) p.seed = 1;
+  lastSeed_ = p.seed;
+  const double left = std::max(1e-4, request.timeBudget - costGridSeconds_);
+  last_ = planWithOmpl(*grid_, Point(request.start.x, request.start.y),
+                       Point(request.goal.x, request.goal.y), left, p);
+  lastRequest_ = request;
+  ++plans_;
+  totalSeconds_ = std::chrono::duration<double>(Clock::now() - t0).count();
+
+  PlanResult r;
+  r.status = toPlanStatus(last_->status);
+  r.rawPath = last_->rawPath;
+  r.path = last_->path;
+  r.length = last_->length;
+  r.planningTime = totalSeconds_;
+  // Seconds from the start of plan() (cost grid included), like grid_astar's.
+  r.firstSolutionTime =
+      last_->firstSolutionSeconds >= 0 ? costGridSeconds_ + last_->firstSolutionSeconds : 0;
+  r.expanded = last_->graphVertices;
+  r.message = last_->message;
+  return r;
+}
+
+void OmplPlanner::save() {
+  if (!last_) plan(configuredRequest());
+  const std::string dir = context().outputDir;
+  writeTextFile(joinPath(dir, "path.csv"), grid_astar::pathCsv(last_->path));
+  writeTextFile(joinPath(dir, "path_raw.csv"), grid_astar::pathCsv(last_->rawPath));
+  std::string caption = last_->plannerName + "   status: " + grid_astar::statusName(last_->status);
+  if (last_->status == GridPlanStatus::Found) {
+    char buf[160];
+    std::snprintf(buf, sizeof buf, "   length %.2f m   first solution %.1f ms   %.1f ms",
+                  last_->length, (costGridSeconds_ + last_->firstSolutionSeconds) * 1e3,
+                  totalSeconds_ * 1e3);
+    caption += buf;
+  } else {
+    caption += "   " + last_->message;
+  }
+  const grid_astar::GridPlan shown = asGridPlan(*last_);
+  const auto img =
+      grid_astar::renderPlan(*grid_, &shown, Point(lastRequest_.start.x, lastRequest_.start.y),
+                             Point(lastRequest_.goal.x, lastRequest_.goal.y), cellPixels_, caption);
+  const std::string png = joinPath(dir, "plan.png");
+  writeAtomically(png, [&](const std::string& tmp) {
+    if (!img.saveToFile(tmp)) throw OutputError(png, "cannot write the PNG image");
+  });
+}
+
+Report OmplPlanner::report() const {
+  Report r;
+  r.texts["map"] = mapName_;
+  r.texts["planner"] = plannerTypeName(sampling_.planner);
+  if (!last_) {
+    r.texts["status"] = "not_planned";
+    return r;
+  }
+  const SamplingPlan& p = *last_;
+  r.texts["status"] = grid_astar::statusName(p.status);
+  r.texts["ompl_planner"] = p.plannerName;
+  if (!p.message.empty()) r.texts["message"] = p.message;
+  if (!p.simplificationNote.empty()) r.texts["simplification"] = p.simplificationNote;
+  r.numbers["found"] = p.status == GridPlanStatus::Found ? 1 : 0;
+  r.numbers["length_m"] = p.length;
+  r.numbers["raw_length_m"] = p.rawLength;
+  r.numbers["cost"] = p.cost;
+  r.numbers["raw_cost"] = p.rawCost;
+  r.numbers["simplified"] = p.simplified ? 1 : 0;
+  r.numbers["planning_time_s"] = totalSeconds_;
+  r.numbers["first_solution_time_s"] =
+      p.firstSolutionSeconds >= 0 ? costGridSeconds_ + p.firstSolutionSeconds : -1;
+  r.numbers["solve_time_s"] = p.solveSeconds;
+  r.numbers["setup_time_s"] = p.setupSeconds;
+  r.numbers["simplify_time_s"] = p.simplifySeconds;
+  r.numbers["reachability_time_s"] = p.reachabilitySeconds;
+  r.numbers["cost_grid_time_s"] = costGridSeconds_;
+  r.numbers["solutions_reported"] = static_cast<double>(p.solutionsReported);
+  r.numbers["iterations"] = static_cast<double>(p.iterations);
+  r.numbers["graph_vertices"] = static_cast<double>(p.graphVertices);
+  r.numbers["motion_checks"] = static_cast<double>(p.motionChecks);
+  r.numbers["seed"] = static_cast<double>(lastSeed_);
+  r.numbers["plans"] = static_cast<double>(plans_);
+  if (grid_) {
+    using grid_astar::Zone;
+    r.numbers["inflation_time_s"] = grid_->inflationSeconds();
+    r.numbers["cells_obstacle"] = static_cast<double>(grid_->count(Zone::Obstacle));
+    r.numbers["cells_safe_zone"] = static_cast<double>(grid_->count(Zone::Safe));
+    r.numbers["cells_avoid_zone"] = static_cast<double>(grid_->count(Zone::Avoid));
+    r.numbers["cells_unknown"] =
+        static_cast<double>(grid_->count(Zone::Unknown) + grid_->count(Zone::UnknownLethal));
+    r.numbers["cells_drivable"] = static_cast<double>(grid_->count(Zone::Drivable));
+  }
+  return r;
+}
+
+}  // namespace strata::ompl_planner
+
+STRATA_EXPORT_PLUGINS(strata::pluginEntry<strata::ompl_planner::OmplPlanner>(
+    "ompl_planner", "1.0.0",
+    "OMPL RRT*/PRM*/RRT-Connect/BIT*/informed RRT* on grid_astar's cost grid, simplified and "
+    "re-checked"))

@@ -1,0 +1,56 @@
+/// @file plugin.h
+/// `ompl_planner`: the Planner glue around grid_astar's cost grid and OMPL's sampling planners.
+#pragma once
+
+#include "sampling_planner.h"
+
+#include <strata/params.h>
+#include <strata/planner.h>
+
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace strata::ompl_planner {
+
+/// Plans on a COccupancyGridMap2D product with grid_astar's classification, safe and avoid zones
+/// and validity rule, through OMPL 1.5 (RRT*, PRM*, RRT-Connect, BIT*, informed RRT*), then
+/// OMPL's path simplifier and grid_astar's collision re-check.
+///
+/// The robot is a point on the inflated grid (headings unused). The cost grid is rebuilt from the
+/// product at every plan(). save() plans the configured request if the host has not called
+/// plan(). The seed is the run's seed unless `seed` is set.
+class OmplPlanner : public Planner {
+ public:
+  static ParamSchema schema();
+
+  void configure(const Params& params) override;
+  std::vector<ProductDecl> needs() const override;
+  PlanResult plan(const PlanRequest& request) override;
+  PlanRequest configuredRequest() const override;
+  void save() override;
+  Report report() const override;
+
+  const std::optional<grid_astar::CostGrid>& lastGrid() const { return grid_; }
+  const std::optional<SamplingPlan>& lastPlan() const { return last_; }
+  /// The seed given to OMPL by the last plan().
+  std::uint32_t lastSeed() const { return lastSeed_; }
+
+ private:
+  std::string mapName_;
+  grid_astar::CostParams cost_;
+  SamplingParams sampling_;
+  long long seedParam_ = 0;
+  mrpt::math::TPose2D start_, goal_;
+  double timeBudget_ = 1;
+  int cellPixels_ = 1;
+
+  std::optional<grid_astar::CostGrid> grid_;
+  std::optional<SamplingPlan> last_;
+  PlanRequest lastRequest_;
+  std::uint32_t lastSeed_ = 0;
+  std::size_t plans_ = 0;
+  double costGridSeconds_ = 0, totalSeconds_ = 0;
+};
+
+}  // namespace strata::ompl_planner

@@ -1,0 +1,383 @@
+#include "sampling_planner.h"
+
+#include <ompl/base/PlannerData.h>
+#include <ompl/base/ProblemDefinition.h>
+#include <ompl/base/ScopedState.h>
+#include <ompl/geometric/PathGeometric.h>
+#include <ompl/geometric/PathSimplifier.h>
+#include <ompl/geometric/planners/informedtrees/BITstar.h>
+#include <ompl/geometric/planners/prm/PRMstar.h>
+#include <ompl/geometric/planners/rrt/InformedRRTstar.h>
+#include <ompl/geometric/planners/rrt/RRTConnect.h>
+#include <ompl/geometric/planners/rrt/RRTstar.h>
+#include <ompl/util/Console.h>
+#include <ompl/util/RandomNumbers.h>
+
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <mutex>
+
+namespace strata::ompl_planner {
+
+namespace ob = ompl::base;
+namespace og = ompl::geometric;
+using Clock = std::chrono::steady_clock;
+
+const char* plannerTypeName(PlannerType t) {
+  switch (t) {
+    case PlannerType::RrtStar:
+      return "rrt_star";
+    case PlannerType::PrmStar:
+      return "prm_star";
+    case PlannerType::RrtConnect:
+      return "rrt_connect";
+    case PlannerType::BitStar:
+      return "bit_star";
+    case PlannerType::InformedRrtStar:
+      return "informed_rrt_star";
+  }
+  return "unknown";
+}
+
+std::optional<PlannerType> parsePlannerType(const std::string& name) {
+  for (PlannerType t : {PlannerType::RrtStar, PlannerType::PrmStar, PlannerType::RrtConnect,
+                        PlannerType::BitStar, PlannerType::InformedRrtStar})
+    if (name == plannerTypeName(t)) return t;
+  return std::nullopt;
+}
+
+double polylineCost(const CostGrid& grid, const std::vector<Point>& p) {
+  double s = 0;
+  for (std::size_t i = 1; i < p.size(); ++i) s += segmentCost(grid, p[i - 1], p[i]);
+  return s;
+}
+
+grid_astar::GridPlan asGridPlan(const SamplingPlan& plan) {
+  grid_astar::GridPlan g;
+  g.status = plan.status;
+  g.message = plan.message;
+  g.rawPath = plan.rawPath;
+  g.path = plan.path;
+  g.rawLength = plan.rawLength;
+  g.length = plan.length;
+  g.cost = plan.cost;
+  g.expanded = plan.graphVertices;
+  g.searchSeconds = plan.solveSeconds;
+  g.smoothingSeconds = plan.simplifySeconds;
+  return g;
+}
+
+namespace {
+
+class QuietHandler : public ompl::msg::OutputHandler {
+ public:
+  void log(const std::string&, ompl::msg::LogLevel, const char*, int) override {}
+};
+
+/// Re-seed OMPL's process-wide seed generator (see planWithOmpl()); its "already started"
+/// error is expected and silenced.
+void seedOmpl(std::uint32_t seed) {
+  static std::mutex mutex;
+  std::lock_guard<std::mutex> lock(mutex);
+  QuietHandler quiet;
+  ompl::msg::useOutputHandler(&quiet);
+  ompl::RNG::setSeed(seed == 0 ? 1 : seed);
+  ompl::msg::restorePreviousOutputHandler();
+}
+
+ompl::msg::LogLevel toLevel(OmplLog l) {
+  switch (l) {
+    case OmplLog::None:
+      return ompl::msg::LOG_NONE;
+    case OmplLog::Error:
+      return ompl::msg::LOG_ERROR;
+    case OmplLog::Warn:
+      return ompl::msg::LOG_WARN;
+    case OmplLog::Info:
+      return ompl::msg::LOG_INFO;
+    case OmplLog::Debug:
+      return ompl::msg::LOG_DEBUG;
+  }
+  return ompl::msg::LOG_WARN;
+}
+
+struct LevelGuard {
+  explicit LevelGuard(OmplLog l) : previous(ompl::msg::getLogLevel()) {
+    ompl::msg::setLogLevel(toLevel(l));
+  }
+  ~LevelGuard() { ompl::msg::setLogLevel(previous); }
+  ompl::msg::LogLevel previous;
+};
+
+std::string fmtPoint(const Point& p) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "(%.3f, %.3f)", p.x, p.y);
+  return buf;
+}
+
+std::string fmtBounds(const CostGrid& g) {
+  char buf[128];
+  std::snprintf(buf, sizeof buf, "x [%.3f, %.3f), y [%.3f, %.3f)", g.xMin(), g.xMax(), g.yMin(),
+                g.yMax());
+  return buf;
+}
+
+std::string describeZone(grid_astar::Zone z) {
+  switch (z) {
+    case grid_astar::Zone::Obstacle:
+      return "an obstacle cell";
+    case grid_astar::Zone::UnknownLethal:
+      return "an unknown cell (unknown cells are lethal)";
+    case grid_astar::Zone::Safe:
+      return "the safe zone (within the robot radius of an obstacle)";
+    default:
+      return "a traversable cell";
+  }
+}
+
+double seconds(Clock::time_point a, Clock::time_point b) {
+  return std::chrono::duration<double>(b - a).count();
+}
+
+ob::PlannerPtr makePlanner(const ob::SpaceInformationPtr& si, const SamplingParams& p) {
+  switch (p.planner) {
+    case PlannerType::RrtStar:
+    case PlannerType::InformedRrtStar: {
+      std::shared_ptr<og::RRTstar> r = p.planner == PlannerType::RrtStar
+                                           ? std::make_shared<og::RRTstar>(si)
+                                           : std::make_shared<og::InformedRRTstar>(si);
+      if (p.range > 0) r->setRange(p.range);
+      r->setGoalBias(p.goalBias);
+      r->setRewireFactor(p.rewireFactor);
+      return r;
+    }
+    case PlannerType::PrmStar:
+      return std::make_shared<og::PRMstar>(si);
+    case PlannerType::RrtConnect: {
+      auto r = std::make_shared<og::RRTConnect>(si);
+      if (p.range > 0) r->setRange(p.range);
+      return r;
+    }
+    case PlannerType::BitStar: {
+      auto b = std::make_shared<og::BITstar>(si);
+      b->setSamplesPerBatch(p.samplesPerBatch);
+      b->setRewireFactor(p.rewireFactor);
+      return b;
+    }
+  }
+  return nullptr;
+}
+
+std::vector<Point> toPoints(const og::PathGeometric& path) {
+  std::vector<Point> out;
+  out.reserve(path.getStateCount());
+  for (std::size_t i = 0; i < path.getStateCount(); ++i) out.push_back(toPoint(path.getState(i)));
+  return out;
+}
+
+bool sameEnds(const std::vector<Point>& p, const Point& start, const Point& goal) {
+  auto near = [](const Point& a, const Point& b) {
+    return std::hypot(a.x - b.x, a.y - b.y) <= 1e-9 * (1 + std::hypot(b.x, b.y));
+  };
+  return p.size() >= 2 && near(p.front(), start) && near(p.back(), goal);
+}
+
+}  // namespace
+
+SamplingPlan planWithOmpl(const CostGrid& grid, const Point& start, const Point& goal,
+                          double timeBudget, const SamplingParams& params) {
+  const auto t0 = Clock::now();
+  SamplingPlan plan;
+  plan.plannerName = plannerTypeName(params.planner);
+  if (!grid.containsPoint(start.x, start.y)) {
+    plan.status = GridPlanStatus::OutsideMap;
+    plan.message = "start " + fmtPoint(start) + " is outside the map, " + fmtBounds(grid);
+    return plan;
+  }
+  if (!grid.containsPoint(goal.x, goal.y)) {
+    plan.status = GridPlanStatus::OutsideMap;
+    plan.message = "goal " + fmtPoint(goal) + " is outside the map, " + fmtBounds(grid);
+    return plan;
+  }
+  int sx, sy, gx, gy;
+  grid.cellOf(start.x, start.y, sx, sy);
+  grid.cellOf(goal.x, goal.y, gx, gy);
+  if (grid.blocked(sx, sy)) {
+    plan.status = GridPlanStatus::InvalidStart;
+    plan.message = "start " + fmtPoint(start) + " lies in " + describeZone(grid.zone(sx, sy));
+    return plan;
+  }
+  if (grid.blocked(gx, gy)) {
+    plan.status = GridPlanStatus::InvalidGoal;
+    plan.message = "goal " + fmtPoint(goal) + " lies in " + describeZone(grid.zone(gx, gy));
+    return plan;
+  }
+  if (params.reachabilityCheck) {
+    const bool ok = reachable(grid, start, goal, &plan.reachableCells);
+    plan.reachabilitySeconds = seconds(t0, Clock::now());
+    if (!ok) {
+      char buf[200];
+      std::snprintf(buf, sizeof buf,
+                    "the goal is not reachable: the %zu cells connected to the start do not "
+                    "include it (lethal cells, safe zone and map borders enclose it)",
+                    plan.reachableCells);
+      plan.status = GridPlanStatus::NoPath;
+      plan.message = buf;
+      return plan;
+    }
+  }
+
+  LevelGuard level(params.log);
+  const auto tSetup = Clock::now();
+  seedOmpl(params.seed);
+  const ob::SpaceInformationPtr si = makeSpaceInformation(grid);
+  ob::ScopedState<> s(si->getStateSpace()), g(si->getStateSpace());
+  s[0] = start.x;
+  s[1] = start.y;
+  g[0] = goal.x;
+  g[1] = goal.y;
+  auto pdef = std::make_shared<ob::ProblemDefinition>(si);
+  pdef->setStartAndGoalStates(s, g, 1e-9);
+  ob::OptimizationObjectivePtr objective;
+  // BIT* with GridCostObjective stops at 0 iterations in OMPL 1.5.2 (cause not found: the same
+  // objective works with RRT*, informed RRT* and PRM*), so BIT* always minimises the length.
+  plan.objectiveUsed =
+      params.planner == PlannerType::BitStar ? Objective::Length : params.objective;
+  if (plan.objectiveUsed == Objective::Cost)
+    objective = std::make_shared<GridCostObjective>(si, grid);
+  else
+    objective = std::make_shared<ob::PathLengthOptimizationObjective>(si);
+  pdef->setOptimizationObjective(objective);
+
+  std::atomic<std::size_t> reported{0};
+  std::atomic<double> first{-1.0};
+  pdef->setIntermediateSolutionCallback(
+      [&](const ob::Planner*, const std::vector<const ob::State*>&, const ob::Cost) {
+        if (first.load() < 0) first = seconds(t0, Clock::now());
+        ++reported;
+      });
+  const ob::PlannerPtr planner = makePlanner(si, params);
+  plan.plannerName = planner->getName();
+  planner->setProblemDefinition(pdef);
+  planner->setup();
+  const auto tSolve = Clock::now();
+  plan.setupSeconds = seconds(tSetup, tSolve);
+
+  // The budget counts from the start of this call; the search gets what is left (at least a
+  // little, so that a tiny budget still reports Timeout from the search).
+  const auto deadline = std::max(
+      t0 + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(timeBudget)),
+      tSolve + std::chrono::microseconds(100));
+  std::atomic<std::uint64_t> evals{0};
+  const std::uint64_t maxIter = params.maxIterations;
+  std::atomic<bool> iterationLimitHit{false};
+  const ob::PlannerTerminationCondition ptc([&] {
+    const std::uint64_t n = ++evals;
+    if (maxIter && n > maxIter) {
+      iterationLimitHit = true;
+      return true;
+    }
+    return Clock::now() >= deadline;
+  });
+
+  auto exactPath = [&]() -> std::shared_ptr<og::PathGeometric> {
+    if (!pdef->hasSolution()) return nullptr;
+    auto p = std::dynamic_pointer_cast<og::PathGeometric>(pdef->getSolutionPath());
+    if (!p || !sameEnds(toPoints(*p), start, goal)) return nullptr;
+    return p;
+  };
+
+  if (params.planner == PlannerType::PrmStar) {
+    // PRM* reports no intermediate solutions: a first solve that stops at any solution (cost
+    // threshold +inf) times the first one, a second solve grows the same roadmap for the rest
+    // of the budget.
+    const ob::Cost threshold = objective->getCostThreshold();
+    objective->setCostThreshold(objective->infiniteCost());
+    planner->solve(ptc);
+    objective->setCostThreshold(threshold);
+    if (exactPath()) {
+      first = seconds(t0, Clock::now());
+      ++reported;
+      if (!ptc()) planner->solve(ptc);
+    }
+  } else {
+    planner->solve(ptc);
+    if (first.load() < 0 && exactPath()) {
+      first = seconds(t0, Clock::now());  // RRT-Connect stops at its first solution
+      ++reported;
+    }
+  }
+  plan.solveSeconds = seconds(tSolve, Clock::now());
+  plan.iterations = evals.load();
+  plan.solutionsReported = reported.load();
+  {
+    ob::PlannerData data(si);
+    planner->getPlannerData(data);
+    plan.graphVertices = data.numVertices();
+  }
+  plan.motionChecks = si->getMotionValidator()->getCheckedMotionCount();
+
+  const auto solution = exactPath();
+  if (!solution) {
+    char buf[256];
+    if (iterationLimitHit)
+      std::snprintf(buf, sizeof buf,
+                    "%s found no path within its limit of %llu iterations (%.3f s, %zu vertices)",
+                    plan.plannerName.c_str(), static_cast<unsigned long long>(maxIter),
+                    plan.solveSeconds, plan.graphVertices);
+    else
+      std::snprintf(buf, sizeof buf,
+                    "%s found no path within the %.3f s budget (%zu iterations, %zu vertices)",
+                    plan.plannerName.c_str(), timeBudget, plan.iterations, plan.graphVertices);
+    plan.status = GridPlanStatus::Timeout;
+    plan.message = buf;
+    plan.firstSolutionSeconds = -1;
+    return plan;
+  }
+  plan.firstSolutionSeconds = first.load();
+  plan.rawPath = toPoints(*solution);
+  if (!grid_astar::polylineFree(grid, plan.rawPath)) {
+    // Every edge went through GridMotionValidator; only reachable if the grid changed.
+    plan.status = GridPlanStatus::NoPath;
+    plan.message = "internal: the planner's path failed the collision re-check";
+    plan.rawPath.clear();
+    return plan;
+  }
+  plan.rawLength = grid_astar::polylineLength(plan.rawPath);
+  plan.rawCost = polylineCost(grid, plan.rawPath);
+  plan.path = plan.rawPath;
+  plan.length = plan.rawLength;
+  plan.cost = plan.rawCost;
+
+  if (params.simplify && plan.rawPath.size() > 2) {
+    const auto tSimp = Clock::now();
+    og::PathGeometric simplified(*solution);
+    og::PathSimplifier simplifier(si, ob::GoalPtr(), objective);
+    simplifier.simplifyMax(simplified);
+    std::vector<Point> pts = toPoints(simplified);
+    plan.simplifySeconds = seconds(tSimp, Clock::now());
+    const double len = grid_astar::polylineLength(pts);
+    const double cost = polylineCost(grid, pts);
+    const double tol = 1e-9;
+    if (!sameEnds(pts, start, goal)) {
+      plan.simplificationNote = "the simplified path moved an end point";
+    } else if (!grid_astar::polylineFree(grid, pts)) {
+      plan.simplificationNote = "the simplified path failed the collision re-check";
+    } else if (plan.objectiveUsed == Objective::Cost && cost > plan.rawCost * (1 + tol)) {
+      plan.simplificationNote = "the simplified path costs more than the planner's";
+    } else if (plan.objectiveUsed == Objective::Length && len > plan.rawLength * (1 + tol)) {
+      plan.simplificationNote = "the simplified path is longer than the planner's";
+    } else {
+      plan.path = std::move(pts);
+      plan.length = len;
+      plan.cost = cost;
+      plan.simplified = true;
+    }
+  }
+  plan.status = GridPlanStatus::Found;
+  return plan;
+}
+
+}  // namespace strata::ompl_planner

@@ -1,0 +1,10 @@
+# The ompl_planner core and its plugin glue compiled in (no plugin library loaded), with
+# grid_astar's core for the A* reference: a unit test.
+if(NOT TARGET strata_ompl_planner_core)
+  return()
+endif()
+strata_add_test(test_ompl_planner
+  SOURCES test_ompl_planner.cpp ${PROJECT_SOURCE_DIR}/plugins/ompl_planner/plugin.cpp
+  LIBRARIES strata_ompl_planner_core strata_grid_astar_core strata::framework
+  LABELS unit)
+target_compile_options(test_ompl_planner PRIVATE -Wall -Wextra)
