@@ -37,7 +37,7 @@ struct GridParams {
   int minHits = 1;              ///< obstacle points needed to make a cell an obstacle
   int minPasses = 1;            ///< ray passes needed to make a cell drivable
   double margin = 1.0;          ///< unknown border around everything swept or hit (m)
-  double maxCells = 5e7;        ///< larger grids are refused (std::length_error)
+  double maxCells = 2e7;        ///< larger grids are refused (std::length_error)
 
   /// Empty when usable, else what is wrong.
   std::string check() const;

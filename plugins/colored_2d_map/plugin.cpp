@@ -58,7 +58,9 @@ ParamSchema ColoredMapMapper::schema() {
       .describe("Unknown border of the grid around everything swept or hit");
   s.integer("max_cells", static_cast<long long>(g.maxCells))
       .range(1, 4e9)
-      .describe("A grid larger than this is a data error (a pose far off); 5e7 cells ~ 250 MB");
+      .describe(
+          "A grid larger than this is a data error (a pose far off); about 24 bytes per cell "
+          "with the planner's copy (2e7: 0.5 GB, 450 m x 450 m at 0.1 m)");
   s.real("robot_radius", c.robotRadius)
       .unitIs("m")
       .range(0, 100)
