@@ -1,0 +1,49 @@
+/// @file initial_segments.h
+/// Sec. IV-B of the indoor omnistereo paper: initial vertical plane segments on the free space
+/// boundary, left and right of the robot, searched every `interval` metres of travel.
+#pragma once
+
+#include "layers.h"
+
+#include <array>
+#include <vector>
+
+namespace strata::layered_contours {
+
+/// A planar robot pose (world frame): metres, radians.
+struct Pose2 {
+  double x = 0, y = 0, yaw = 0;
+};
+
+/// A 2D point, metres (world frame).
+struct Point2 {
+  double x = 0, y = 0;
+};
+
+struct InitialOptions {
+  double interval = 3.0;        ///< Sec. IV-B 2): positions every 3 m of travel
+  double segmentLength = 0.75;  ///< Sec. IV-B 2): segments of about 75 cm
+  double searchRange = 3.0;     ///< lateral search reach (the range data used is within 3 m)
+  double step = 0.05;           ///< travel between two lateral searches, metres
+  bool searchTail = true;       ///< also search the stretch after the last full interval
+};
+
+/// The control points of one side's chain of initial segments, in order of travel.
+struct Chain {
+  int side = +1;  ///< +1 left of the robot, -1 right
+  std::vector<Point2> points;
+};
+
+/// The boundary point of `free` on one side of a pose: the centre of the first cell that is not
+/// free along the ray perpendicular to the heading, within `range`; false when none is found.
+bool lateralBoundary(const cv::Mat& free, const Raster& raster, const Pose2& pose, int side,
+                     double range, Point2& hit);
+
+/// Sec. IV-B: the start point on each side at the first position (1), then, when the robot
+/// reaches position n (n * interval of travel), segments of about segmentLength along the
+/// boundary between positions n - 2 and n - 1 (2). Returns the left chain, then the right one.
+std::array<Chain, 2> detectInitialSegments(const cv::Mat& free, const Raster& raster,
+                                           const std::vector<Pose2>& trajectory,
+                                           const InitialOptions& options);
+
+}  // namespace strata::layered_contours

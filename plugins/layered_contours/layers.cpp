@@ -1,0 +1,184 @@
+#include "layers.h"
+
+#include <opencv2/imgproc.hpp>
+
+#include <cmath>
+#include <stdexcept>
+
+namespace strata::layered_contours {
+
+int Raster::col(double x) const { return static_cast<int>(std::floor((x - x0) / cell)); }
+int Raster::row(double y) const { return static_cast<int>(std::floor((y - y0) / cell)); }
+
+namespace {
+
+void checkOptions(const LayerOptions& o) {
+  if (!(o.cell > 0)) throw std::invalid_argument("the cell size must be positive");
+  for (int i = 0; i < 3; ++i)
+    if (!(o.bounds[i] < o.bounds[i + 1]))
+      throw std::invalid_argument("the layer bounds must increase (layer " + std::to_string(i + 1) +
+                                  " is empty)");
+  if (!(o.gridFree < o.gridOccupied))
+    throw std::invalid_argument("the grid's free threshold must be below its occupied one");
+  for (double s : o.sigma)
+    if (!(s > 0)) throw std::invalid_argument("every Gaussian sigma must be positive");
+}
+
+/// Obstacle cells 8-adjacent to a free cell.
+cv::Mat facesOf(const cv::Mat& obstacle, const cv::Mat& free) {
+  cv::Mat grown;
+  cv::dilate(free, grown, cv::Mat::ones(3, 3, CV_8U));
+  cv::Mat faces = obstacle & grown;
+  return faces;
+}
+
+/// Cells without an obstacle of the layer that are 4-connected (through such cells) to a cell
+/// the LRF saw free: the layer's free space as reached from where the robot has been.
+cv::Mat reachableFree(const cv::Mat& obstacle, const cv::Mat& lrfFree) {
+  cv::Mat open = obstacle == 0;
+  cv::Mat labels;
+  const int n = cv::connectedComponents(open, labels, 4, CV_32S);
+  std::vector<char> reached(static_cast<std::size_t>(n), 0);
+  for (int r = 0; r < labels.rows; ++r) {
+    const int* l = labels.ptr<int>(r);
+    const unsigned char* f = lrfFree.ptr<unsigned char>(r);
+    for (int c = 0; c < labels.cols; ++c)
+      if (f[c] && l[c] > 0) reached[static_cast<std::size_t>(l[c])] = 1;
+  }
+  cv::Mat out(obstacle.size(), CV_8U, cv::Scalar(0));
+  for (int r = 0; r < labels.rows; ++r) {
+    const int* l = labels.ptr<int>(r);
+    unsigned char* o = out.ptr<unsigned char>(r);
+    for (int c = 0; c < labels.cols; ++c)
+      o[c] = l[c] > 0 && reached[static_cast<std::size_t>(l[c])];
+  }
+  return out;
+}
+
+}  // namespace
+
+std::size_t removeSmallClusters(cv::Mat& obstacle, const cv::Mat& free, int minCells,
+                                std::size_t& cellsRemoved) {
+  if (minCells <= 1 || obstacle.empty()) return 0;
+  cv::Mat labels, stats, centroids;
+  const int n = cv::connectedComponentsWithStats(obstacle, labels, stats, centroids, 8, CV_32S);
+  // A cluster is in the free space when none of its cells is outside it.
+  std::vector<char> outside(static_cast<std::size_t>(n), 0);
+  for (int r = 0; r < obstacle.rows; ++r) {
+    const int* l = labels.ptr<int>(r);
+    const unsigned char* f = free.ptr<unsigned char>(r);
+    for (int c = 0; c < obstacle.cols; ++c)
+      if (l[c] > 0 && !f[c]) outside[static_cast<std::size_t>(l[c])] = 1;
+  }
+  std::vector<char> remove(static_cast<std::size_t>(n), 0);
+  std::size_t removed = 0;
+  for (int i = 1; i < n; ++i)
+    if (stats.at<int>(i, cv::CC_STAT_AREA) < minCells && !outside[static_cast<std::size_t>(i)]) {
+      remove[static_cast<std::size_t>(i)] = 1;
+      ++removed;
+      cellsRemoved += static_cast<std::size_t>(stats.at<int>(i, cv::CC_STAT_AREA));
+    }
+  if (!removed) return 0;
+  for (int r = 0; r < obstacle.rows; ++r) {
+    const int* l = labels.ptr<int>(r);
+    unsigned char* o = obstacle.ptr<unsigned char>(r);
+    for (int c = 0; c < obstacle.cols; ++c)
+      if (remove[static_cast<std::size_t>(l[c])]) o[c] = 0;
+  }
+  return removed;
+}
+
+cv::Mat externalEnergy(const cv::Mat& obstacleImage, double sigma, GaussianScale scale) {
+  cv::Mat image;
+  obstacleImage.convertTo(image, CV_32F);
+  const int half = static_cast<int>(std::ceil(4 * sigma));
+  cv::Mat blurred;
+  cv::GaussianBlur(image, blurred, cv::Size(2 * half + 1, 2 * half + 1), sigma, sigma,
+                   cv::BORDER_CONSTANT);
+  // Eq. 7: E_external = -G * I_obs.
+  const double factor = scale == GaussianScale::UnitPeak ? 2 * M_PI * sigma * sigma : 1.0;
+  return blurred * (-factor);
+}
+
+cv::Mat freeSpaceDistance(const cv::Mat& free) {
+  // Distance from each free cell to the nearest zero (non-free) cell, pixels; 0 where not free.
+  cv::Mat bounded;
+  cv::copyMakeBorder(free, bounded, 1, 1, 1, 1, cv::BORDER_CONSTANT, 0);
+  cv::Mat d;
+  cv::distanceTransform(bounded, d, cv::DIST_L2, cv::DIST_MASK_PRECISE, CV_32F);
+  return d(cv::Rect(1, 1, free.cols, free.rows)).clone();
+}
+
+LayerMaps buildLayerMaps(const mrpt::maps::COccupancyGridMap2D& lrf,
+                         const std::vector<Point3>& voxels, const LayerOptions& o) {
+  checkOptions(o);
+  LayerMaps m;
+  Raster& r = m.raster;
+  r.cell = o.cell;
+  r.x0 = lrf.getXMin();
+  r.y0 = lrf.getYMin();
+  r.nx = static_cast<int>(std::floor((lrf.getXMax() - lrf.getXMin()) / o.cell + 1e-9));
+  r.ny = static_cast<int>(std::floor((lrf.getYMax() - lrf.getYMin()) / o.cell + 1e-9));
+  if (r.nx < 3 || r.ny < 3) throw std::invalid_argument("the LRF grid is smaller than 3 x 3 cells");
+  if (static_cast<double>(r.nx) * r.ny > 4e8)
+    throw std::invalid_argument("the LRF grid's extent needs more than 4e8 cells at this size");
+
+  // The LRF grid sampled at the centres of the raster's cells.
+  cv::Mat lrfObstacle(r.ny, r.nx, CV_8U, cv::Scalar(0));
+  m.lrfFree = cv::Mat(r.ny, r.nx, CV_8U, cv::Scalar(0));
+  for (int iy = 0; iy < r.ny; ++iy)
+    for (int ix = 0; ix < r.nx; ++ix) {
+      const int gx = lrf.x2idx(r.cx(ix)), gy = lrf.y2idx(r.cy(iy));
+      if (gx < 0 || gy < 0 || gx >= static_cast<int>(lrf.getSizeX()) ||
+          gy >= static_cast<int>(lrf.getSizeY()))
+        continue;
+      const double pOcc = 1.0 - lrf.getCell(gx, gy);
+      if (pOcc >= o.gridOccupied) lrfObstacle.at<unsigned char>(iy, ix) = 1;
+      if (pOcc <= o.gridFree) m.lrfFree.at<unsigned char>(iy, ix) = 1;
+    }
+
+  // Layers 1-3: obstacle voxels projected into per-layer count maps (Sec. IV-A).
+  for (int l = 0; l < kLayers; ++l) m.counts[l] = cv::Mat(r.ny, r.nx, CV_32S, cv::Scalar(0));
+  lrfObstacle.convertTo(m.counts[0], CV_32S);
+  for (const auto& v : voxels) {
+    int layer = -1;
+    for (int l = 1; l <= 3; ++l)
+      if (v.z >= o.bounds[l - 1] && v.z < o.bounds[l]) layer = l;
+    const int ix = r.col(v.x), iy = r.row(v.y);
+    if (layer < 0 || !r.inside(ix, iy)) {
+      ++m.voxelsOutside;
+      continue;
+    }
+    ++m.counts[layer].at<int>(iy, ix);
+    ++m.voxels[layer];
+  }
+  m.obstacle[0] = lrfObstacle;
+  for (int l = 1; l < kLayers; ++l) {
+    m.obstacle[l] = m.counts[l] >= o.minVoxels;  // 255 / 0
+    m.obstacle[l] /= 255;
+    m.clustersRemoved[l] =
+        removeSmallClusters(m.obstacle[l], m.lrfFree, o.minClusterCells, m.cellsRemoved[l]);
+  }
+
+  // The 2D free space: free for the LRF and no obstacle in any layer.
+  m.freeSpace = m.lrfFree.clone();
+  for (int l = 1; l < kLayers; ++l) m.freeSpace.setTo(0, m.obstacle[l]);
+  for (int l = 0; l < kLayers; ++l) {
+    if (o.freeSpace == FreeSpace::Combined) {
+      m.layerFree[l] = m.freeSpace;
+    } else if (o.freeSpace == FreeSpace::LayerOnly && l > 0) {
+      m.layerFree[l] = reachableFree(m.obstacle[l], m.lrfFree);
+    } else {
+      m.layerFree[l] = m.lrfFree.clone();
+      m.layerFree[l].setTo(0, m.obstacle[l]);
+    }
+    const cv::Mat image = o.externalImage == ExternalImage::Faces
+                              ? facesOf(m.obstacle[l], m.layerFree[l])
+                              : m.obstacle[l];
+    m.external[l] = externalEnergy(image, o.sigma[l], o.gaussianScale);
+    m.freeDistance[l] = freeSpaceDistance(m.layerFree[l]);
+  }
+  return m;
+}
+
+}  // namespace strata::layered_contours

@@ -1,0 +1,15 @@
+# Unit tests of the core and the plugin glue (no plugin library loaded, no data files).
+strata_add_test(test_layered_contours
+  SOURCES test_layered_contours.cpp ${PROJECT_SOURCE_DIR}/plugins/layered_contours/plugin.cpp
+  LIBRARIES strata_layered_contours_core strata::framework opencv_imgcodecs mrpt::maps
+  LABELS unit)
+
+# The simulated office against its true occupancy (needs the world file and the simulator core).
+if(TARGET strata_sim_world_core)
+  strata_add_test(test_layered_contours_office
+    SOURCES test_layered_contours_office.cpp
+    LIBRARIES strata_layered_contours_core strata_sim_world_core strata::framework
+    LABELS integration)
+  target_compile_definitions(test_layered_contours_office PRIVATE
+    STRATA_WORLDS_DIR="${PROJECT_SOURCE_DIR}/datasets/worlds")
+endif()
