@@ -15,6 +15,13 @@ bool finite(const mrpt::poses::CPose3D& p) {
          std::isfinite(p.yaw()) && std::isfinite(p.pitch()) && std::isfinite(p.roll());
 }
 
+void checkGeometry(const mrpt::obs::CObservation2DRangeScan& scan) {
+  if (!finite(scan.sensorPose)) throw std::invalid_argument("the scan's sensor pose is not finite");
+  if (!std::isfinite(scan.aperture) || scan.aperture < 0 || scan.aperture > 2 * M_PI + 1e-6)
+    throw std::invalid_argument("the scan's aperture (" + std::to_string(scan.aperture) +
+                                " rad) is not within [0, 2 pi]");
+}
+
 // Angle of ray k in the scan frame (the documented geometry of CObservation2DRangeScan).
 double rayAngle(const mrpt::obs::CObservation2DRangeScan& scan, std::size_t k) {
   const std::size_t n = scan.getScanSize();
@@ -32,7 +39,7 @@ std::size_t NodeScans::obstacleHits() const {
 
 std::vector<Point> scanPointsInRobotFrame(const mrpt::obs::CObservation2DRangeScan& scan,
                                           ScanConversion* stats) {
-  if (!finite(scan.sensorPose)) throw std::invalid_argument("the scan's sensor pose is not finite");
+  checkGeometry(scan);
   ScanConversion st;
   std::vector<Point> out;
   const std::size_t n = scan.getScanSize();
@@ -57,7 +64,7 @@ std::vector<Point> scanPointsInRobotFrame(const mrpt::obs::CObservation2DRangeSc
 
 void obstacleRaysInRobotFrame(const mrpt::obs::CObservation2DRangeScan& scan, Point& origin,
                               std::vector<ObstacleRay>& rays, ScanConversion* stats) {
-  if (!finite(scan.sensorPose)) throw std::invalid_argument("the scan's sensor pose is not finite");
+  checkGeometry(scan);
   ScanConversion st;
   const std::size_t n = scan.getScanSize();
   st.rays = n;

@@ -53,13 +53,13 @@ struct ScanConversion {
 /// The valid rays of `scan` as points in the robot frame: the ray end (documented geometry of
 /// CObservation2DRangeScan: ray k of N at -aperture/2 + k aperture/(N-1), mirrored when not
 /// right-to-left) transformed by the scan's sensorPose, z dropped. Throws std::invalid_argument
-/// when the sensor pose is not finite.
+/// when the sensor pose is not finite or the aperture not within [0, 2 pi].
 std::vector<Point> scanPointsInRobotFrame(const mrpt::obs::CObservation2DRangeScan& scan,
                                           ScanConversion* stats = nullptr);
 
 /// The rays of an obstacle scan in the robot frame (the sensor pose's yaw added to each angle;
 /// its pitch and roll must be small, it is a horizontal scan): invalid rays become rays without
-/// obstacle. Throws std::invalid_argument when the sensor pose is not finite.
+/// obstacle. Throws std::invalid_argument like scanPointsInRobotFrame().
 void obstacleRaysInRobotFrame(const mrpt::obs::CObservation2DRangeScan& scan, Point& origin,
                               std::vector<ObstacleRay>& rays, ScanConversion* stats = nullptr);
 

@@ -122,7 +122,8 @@ ObstacleGrid buildObstacleGrid(const ColoredMap& map, const GridParams& p) {
     g.width = g.height = 1;
   } else {
     const double cells = cellsFor(box, p);
-    if (cells > p.maxCells) {
+    const double side = std::max(box.xMax - box.xMin, box.yMax - box.yMin) / p.resolution;
+    if (cells > p.maxCells || !(side < 1e9)) {  // (a side must also fit the int cell indices)
       std::ostringstream msg;
       msg << "the obstacle grid over x " << box.xMin << " .. " << box.xMax << " m, y " << box.yMin
           << " .. " << box.yMax << " m would need " << cells << " cells, more than " << p.maxCells

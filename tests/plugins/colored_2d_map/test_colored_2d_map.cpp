@@ -136,6 +136,12 @@ TEST(ScanConversion, PointsInTheRobotFrameFollowTheDocumentedRayGeometry) {
 
   const auto bad = makeScan("L", {1}, 0, CPose3D(std::nan(""), 0, 0, 0, 0, 0));
   EXPECT_THROW(scanPointsInRobotFrame(*bad), std::invalid_argument);
+  const auto wide = makeScan("L", {1, 1}, std::nan(""), CPose3D());
+  EXPECT_THROW(scanPointsInRobotFrame(*wide), std::invalid_argument);
+  wide->aperture = 7;
+  Point o;
+  std::vector<ObstacleRay> rays;
+  EXPECT_THROW(obstacleRaysInRobotFrame(*wide, o, rays), std::invalid_argument);
 }
 
 TEST(ObstacleGrid, KnownRaysGiveKnownCells) {
