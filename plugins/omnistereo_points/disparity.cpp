@@ -2,9 +2,11 @@
 
 #include <opencv2/imgproc.hpp>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <vector>
 
 namespace strata::omnistereo_points {
 
@@ -23,7 +25,56 @@ std::string checkParams(const MatcherParams& p) {
     return "bm_prefilter_size must be odd, 5..255";
   if (p.kind == MatcherKind::Bm && (p.preFilterCap < 1 || p.preFilterCap > 63))
     return "prefilter_cap must be 1..63 for StereoBM";
+  if (p.refineWindow < 0 || (p.refineWindow > 0 && p.refineWindow % 2 == 0))
+    return "refine_window must be 0 (off) or odd";
   return "";
+}
+
+double refineSubpixel(const cv::Mat& upper, const cv::Mat& lower, int u, int v, double d,
+                      int window, int iterations, double maxShift) {
+  const int H = upper.rows, W = upper.cols, r = window / 2;
+  const int n = (2 * r + 1) * (2 * r + 1);
+  std::vector<double> a(static_cast<std::size_t>(n)), b(a.size()), g(a.size());
+  double x = d;
+  for (int it = 0; it < iterations; ++it) {
+    int k = 0;
+    double meanA = 0, meanB = 0, meanG = 0;
+    for (int dv = -r; dv <= r; ++dv) {
+      const int vu = std::clamp(v + dv, 0, H - 1);
+      const double y = vu - x;  // row in the lower image
+      const int y0 = static_cast<int>(std::floor(y));
+      if (y0 < 1 || y0 + 2 > H - 1) return d;  // window leaves the lower image
+      const double t = y - y0;
+      for (int du = -r; du <= r; ++du, ++k) {
+        const int c = (u + du + W) % W;
+        const double l0 = lower.at<std::uint8_t>(y0, c), l1 = lower.at<std::uint8_t>(y0 + 1, c);
+        const double lm = lower.at<std::uint8_t>(y0 - 1, c), l2 = lower.at<std::uint8_t>(y0 + 2, c);
+        a[k] = upper.at<std::uint8_t>(vu, c);
+        b[k] = (1 - t) * l0 + t * l1;
+        // d(lower)/dy from central differences interpolated linearly (smooth across rows).
+        g[k] = (1 - t) * 0.5 * (l1 - lm) + t * 0.5 * (l2 - l0);
+        meanA += a[k];
+        meanB += b[k];
+        meanG += g[k];
+      }
+    }
+    meanA /= n;
+    meanB /= n;
+    meanG /= n;
+    double num = 0, den = 0;
+    for (int i = 0; i < n; ++i) {
+      const double res = (a[i] - meanA) - (b[i] - meanB);  // residual; d res / d x = +J
+      const double jac = g[i] - meanG;                     // d b / d y, and dy/dx = -1
+      num += res * jac;
+      den += jac * jac;
+    }
+    if (den < 1e-6 * n) return d;    // no texture along the column
+    const double step = -num / den;  // Gauss-Newton: min sum (res + J step)^2
+    x += step;
+    if (std::abs(x - d) > maxShift) return d;
+    if (std::abs(step) < 1e-3) break;
+  }
+  return x;
 }
 
 DisparityMatcher::DisparityMatcher(const MatcherParams& params) : params_(params) {
@@ -104,11 +155,7 @@ cv::Mat DisparityMatcher::compute(const cv::Mat& upperGray, const cv::Mat& lower
     cv::flip(ut, uf, 1);
     cv::flip(matchTransposed(lf, uf), right, 1);
   }
-  const double ms =
-      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-
   MatchStats s;
-  s.msMatching = ms;
   s.pixels = static_cast<std::size_t>(W) * H;
   const short invalidBelow = static_cast<short>(params_.minDisparity * 16);
   cv::Mat out(H, W, CV_32F, cv::Scalar(std::numeric_limits<float>::quiet_NaN()));
@@ -140,10 +187,18 @@ cv::Mat DisparityMatcher::compute(const cv::Mat& upperGray, const cv::Mat& lower
           continue;
         }
       }
-      out.at<float>(v, u) = static_cast<float>(d);
+      double value = d;
+      if (params_.refineWindow > 0) {
+        value = refineSubpixel(upperGray, lowerGray, u, v, d, params_.refineWindow,
+                               params_.refineIterations, params_.refineMaxShift);
+        s.refined += value != d;
+      }
+      out.at<float>(v, u) = static_cast<float>(value);
       ++s.matched;
     }
   }
+  s.msMatching =
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   if (stats) *stats = s;
   return out;
 }

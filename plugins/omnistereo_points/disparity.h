@@ -37,10 +37,10 @@ struct MatcherParams {
   int uniquenessRatio = 10;     ///< percent the best cost must beat the second best by
   int speckleWindowSize = 100;  ///< largest speckle (px) removed as noise; 0 disables
   int speckleRange = 2;         ///< disparity variation inside one speckle (px)
-  SgbmMode mode = SgbmMode::Sgbm;
-  int bmTextureThreshold = 10;    ///< BM: minimum texture in the block
-  int bmPreFilterSize = 9;        ///< BM: normalisation window (odd, 5..255)
-  bool bmPreFilterXSobel = true;  ///< BM: prefilter by x-Sobel (else normalised response)
+  SgbmMode mode = SgbmMode::Sgbm3Way;  // measured faster and more accurate than MODE_SGBM (bench)
+  int bmTextureThreshold = 10;         ///< BM: minimum texture in the block
+  int bmPreFilterSize = 9;             ///< BM: normalisation window (odd, 5..255)
+  bool bmPreFilterXSobel = true;       ///< BM: prefilter by x-Sobel (else normalised response)
   /// Explicit left-right consistency: also match lower -> upper and keep a pixel only when the
   /// two disparities agree within this many rows; < 0 disables.
   double lrCheckTolerance = 1.0;
@@ -48,6 +48,14 @@ struct MatcherParams {
   int seamPadding = 8;
   /// Disparities below this are rejected (too far to triangulate usefully), rows.
   double minValidDisparity = 1.0;
+  /// Subpixel refinement of every accepted disparity (refineSubpixel()): window (odd, pixels;
+  /// 0 disables), Gauss-Newton iterations, and the largest shift from OpenCV's value (rows)
+  /// beyond which OpenCV's value is kept. Off by default: it removes SGBM's pull towards whole
+  /// rows on the analytic cylinder (median error 0.14 -> 0.04 rows) but does not improve the
+  /// simulated office (median range error 0.052 m without, 0.055 m with a 7 x 7 window).
+  int refineWindow = 0;
+  int refineIterations = 4;
+  double refineMaxShift = 1.0;
 };
 
 /// Thrown for a parameter combination OpenCV would reject, or images that do not fit.
@@ -59,6 +67,15 @@ class MatcherError : public std::runtime_error {
 /// Checks the parameters; returns an explanation of what is wrong (naming the field) or "".
 std::string checkParams(const MatcherParams& p);
 
+/// Continuous refinement of the disparity of pixel (u, v): minimises the zero-mean sum of squared
+/// differences between the upper window around (u, v) and the lower one around (u, v - d), the
+/// lower image interpolated linearly along the column, by Gauss-Newton from `d`. OpenCV's
+/// parabolic interpolation of the matching cost is drawn towards whole rows (0.14 rows median
+/// error at a true 10.4 on the analytic cylinder); this removes most of that bias. Returns the
+/// refined value, or `d` when the window has no texture or the step leaves `maxShift`.
+double refineSubpixel(const cv::Mat& upperGray, const cv::Mat& lowerGray, int u, int v, double d,
+                      int window, int iterations, double maxShift);
+
 /// Counts of one matching.
 struct MatchStats {
   std::size_t pixels = 0, matched = 0;
@@ -66,7 +83,8 @@ struct MatchStats {
   std::size_t rejectedByLrCheck = 0;  ///< explicit left-right check
   std::size_t rejectedOutside = 0;    ///< the match would lie above the lower image
   std::size_t rejectedTooSmall = 0;   ///< below minValidDisparity
-  double msMatching = 0;              ///< wall time of the OpenCV calls
+  std::size_t refined = 0;            ///< disparities moved by refineSubpixel()
+  double msMatching = 0;              ///< wall time of matching, checks and refinement
 };
 
 /// The matcher, created once and reused for every pair.

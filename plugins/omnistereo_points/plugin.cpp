@@ -49,8 +49,10 @@ ParamSchema OmniStereoPointsSensor::schema() {
   // Matching (Sec. II-A: 720 x 100 panoramas, 80 in disparity range).
   s.choice("matcher", "sgbm", {"sgbm", "bm"})
       .describe("OpenCV matcher: semi-global (StereoSGBM) or block matching (StereoBM)");
-  s.choice("sgbm_mode", "sgbm", {"sgbm", "hh", "sgbm_3way", "hh4"})
-      .describe("StereoSGBM mode: 5 directions, full 8 directions (hh), 3-way, or hh4");
+  s.choice("sgbm_mode", "sgbm_3way", {"sgbm", "hh", "sgbm_3way", "hh4"})
+      .describe(
+          "StereoSGBM mode: 5 paths (sgbm), 8 paths (hh), 3-way (faster, more accurate on the "
+          "office), hh4");
   s.integer("min_disparity", 0).range(0, 1000).describe("Smallest disparity searched (rows)");
   s.integer("num_disparities", 80)
       .range(16, 1024)
@@ -94,6 +96,17 @@ ParamSchema OmniStereoPointsSensor::schema() {
       .unitIs("rows")
       .range(0.0625, 1000)
       .describe("Smaller disparities are reported as no match (range beyond f b / this)");
+  s.integer("refine_window", 0)
+      .range(0, 31)
+      .unitIs("px")
+      .describe(
+          "Subpixel refinement (zero-mean SSD, Gauss-Newton along the column) window, odd; 0: "
+          "off, OpenCV's interpolated disparity is kept");
+  s.integer("refine_iterations", 4).range(1, 50).describe("Subpixel refinement: iterations");
+  s.real("refine_max_shift", 1.0)
+      .unitIs("rows")
+      .range(0.01, 10)
+      .describe("Subpixel refinement: larger moves from OpenCV's disparity are discarded");
   s.integer("seam_padding", 8)
       .range(0, 1000)
       .describe("Panorama columns wrapped around the azimuth seam before matching");
@@ -152,6 +165,9 @@ void OmniStereoPointsSensor::configure(const Params& p) {
   m.lrCheckTolerance = p.getReal("lr_check_tolerance");
   m.minValidDisparity = p.getReal("min_valid_disparity");
   m.seamPadding = static_cast<int>(p.getInt("seam_padding"));
+  m.refineWindow = static_cast<int>(p.getInt("refine_window"));
+  m.refineIterations = static_cast<int>(p.getInt("refine_iterations"));
+  m.refineMaxShift = p.getReal("refine_max_shift");
   const std::string why = checkParams(m);
   if (!why.empty()) {
     const char* key = why.rfind("num_disparities", 0) == 0 ? "num_disparities"
@@ -274,6 +290,7 @@ void OmniStereoPointsSensor::process(Frame& frame) {
   add("rejected_by_lr_check", static_cast<double>(ms.rejectedByLrCheck));
   add("rejected_outside_lower_image", static_cast<double>(ms.rejectedOutside));
   add("rejected_small_disparity", static_cast<double>(ms.rejectedTooSmall));
+  add("refined", static_cast<double>(ms.refined));
   add("dropped_by_range", static_cast<double>(tri.droppedByRange));
   add("median_sigma_range_m", medianSigmaRange(tri));
   add("ms_matching", ms.msMatching);

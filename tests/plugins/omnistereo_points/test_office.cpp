@@ -114,14 +114,15 @@ TEST(OmniStereoOffice, RangesAgainstGroundTruth) {
       f.pixels, static_cast<double>(f.truthPixels) / f.pixels,
       static_cast<double>(f.visible) / f.pixels, matchedFrac, visibleFrac, f.matchedNoTruth, medAbs,
       medRel, p90Abs, p90Rel, calib);
-  // Measured (8 positions, seeds k + 1): matched 0.784 of all pixels, median 0.062 m (2.4 %),
-  // p90 0.35 m (8.8 %), 0.959 within 3 sigma.
+  // Measured (8 positions, seeds k + 1): matched 0.780 of all pixels (0.887 of those seen by
+  // both cameras), median 0.052 m (2.0 %), p90 0.32 m (7.7 %), 0.968 within 3 sigma.
   EXPECT_GT(matchedFrac, 0.75);
-  EXPECT_LT(medAbs, 0.075);
-  EXPECT_LT(medRel, 0.03);
-  EXPECT_LT(p90Abs, 0.42);
-  EXPECT_LT(p90Rel, 0.105);
-  EXPECT_GT(calib, 0.94);
+  EXPECT_GT(visibleFrac, 0.85);
+  EXPECT_LT(medAbs, 0.065);
+  EXPECT_LT(medRel, 0.025);
+  EXPECT_LT(p90Abs, 0.38);
+  EXPECT_LT(p90Rel, 0.09);
+  EXPECT_GT(calib, 0.95);
   EXPECT_EQ(f.matchedNoTruth, 0);
 }
 
@@ -169,9 +170,9 @@ TEST(OmniStereoOffice, PluginOutputThroughTheHarness) {
       "plugin, office position 50: matched %.3f, median error %.4f m, within 3 sigma %.3f\n",
       static_cast<double>(matched) / (cam->width * cam->height), median,
       static_cast<double>(within) / matched);
-  EXPECT_GT(static_cast<double>(matched) / (cam->width * cam->height), 0.65);  // 0.703 measured
-  EXPECT_LT(median, 0.09);                                                     // 0.078 m measured
-  EXPECT_GT(static_cast<double>(within) / matched, 0.92);                      // 0.945 measured
+  EXPECT_GT(static_cast<double>(matched) / (cam->width * cam->height), 0.65);  // 0.696 measured
+  EXPECT_LT(median, 0.09);                                                     // 0.074 m measured
+  EXPECT_GT(static_cast<double>(within) / matched, 0.92);                      // 0.951 measured
   // The points sit where the range image says, in the upper camera's frame.
   for (std::size_t j = 0; j < scan->points3D_x.size(); j += 97) {
     const double r = std::sqrt(scan->points3D_x[j] * scan->points3D_x[j] +
