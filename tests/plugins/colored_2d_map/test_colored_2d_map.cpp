@@ -452,6 +452,38 @@ TEST(ColoredMapPlugin, PublishesDuringTheRunWhenAsked) {
   std::filesystem::remove_all(h.outputDir());
 }
 
+TEST(ColoredMapPlugin, NodesWithoutAPoseJoinWhenTheTrajectoryGivesOne) {
+  strata::Products products;
+  strata::testing::Harness<ColoredMapMapper> h({{"resolution", "0.5"}, {"max_range", "4"}},
+                                               &products, "cmap");
+  strata::Trajectory traj;
+  strata::Frame f = frameWith(0, pose3(kRobot));
+  f.pose.reset();  // a localizer that gives this frame's pose only later
+  h.plugin().process(f, traj);
+  // A frame with the landmark scan alone is a node too.
+  strata::Frame g;
+  g.index = 1;
+  g.pose = pose3(Pose(0, 0, 0));
+  g.observations.insert(makeScan("LANDMARK_SCAN", {2.0f}, 0, CPose3D()));
+  h.plugin().process(g, traj);
+  ASSERT_EQ(h.plugin().map().nodes().size(), 2u);
+  EXPECT_EQ(h.plugin().map().nodesWithPose(), 1u);
+  EXPECT_EQ(h.plugin().report().numbers.at("nodes_with_pose"), 1.0);
+  traj.append({0, {}, pose3(kRobot), true});
+  traj.append({1, {}, pose3(Pose(0, 0, 0)), true});
+  traj.bumpRevision();
+  h.plugin().trajectoryFinal(traj);
+  h.finish();
+  EXPECT_EQ(h.plugin().map().nodesWithPose(), 2u);
+  const auto grid = products.get<mrpt::maps::COccupancyGridMap2D>("cmap.grid", "test");
+  EXPECT_LT(grid->getPos(10.25f, 8.75f), 0.05f);
+  const auto lm = h.plugin().map().landmarkPoints();
+  ASSERT_EQ(lm.size(), 3u);  // two of frame 0, one of frame 1
+  EXPECT_NEAR(lm[2].x, 2.0, 1e-6);
+  EXPECT_NEAR(lm[2].y, 0.0, 1e-6);
+  std::filesystem::remove_all(h.outputDir());
+}
+
 TEST(ColoredMapPlugin, BadInputIsADataErrorNamingTheRecord) {
   strata::testing::Harness<ColoredMapMapper> h;
   strata::Trajectory traj;
