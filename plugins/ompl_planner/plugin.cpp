@@ -240,6 +240,7 @@ Report OmplPlanner::report() const {
   const SamplingPlan& p = *last_;
   r.texts["status"] = grid_astar::statusName(p.status);
   r.texts["ompl_planner"] = p.plannerName;
+  r.texts["objective_used"] = p.objectiveUsed == Objective::Cost ? "cost" : "length";
   if (!p.message.empty()) r.texts["message"] = p.message;
   if (!p.simplificationNote.empty()) r.texts["simplification"] = p.simplificationNote;
   r.numbers["found"] = p.status == GridPlanStatus::Found ? 1 : 0;

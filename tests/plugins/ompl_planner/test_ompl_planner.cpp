@@ -421,6 +421,7 @@ TEST(OmplPlannerPlugin, PlansOnTheProductAndSavesCsvAndPng) {
   const strata::Report rep = h.plugin().report();
   EXPECT_EQ(rep.texts.at("status"), "found");
   EXPECT_EQ(rep.texts.at("planner"), "rrt_star");
+  EXPECT_EQ(rep.texts.at("objective_used"), "cost");
   EXPECT_DOUBLE_EQ(rep.numbers.at("length_m"), r.length);
   EXPECT_GT(rep.numbers.at("graph_vertices"), 10);
   fs::remove_all(dir);
