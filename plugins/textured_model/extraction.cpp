@@ -28,11 +28,61 @@ inline double hitSegment(const Segment& s, double cx, double cy, double cz, doub
 
 }  // namespace
 
+namespace {
+
+/// Whether the camera's z axis is the world's (no pitch or roll): then every column of a
+/// cylindrical panorama is one vertical half-plane, and the floor-plan solve is per column.
+bool upright(const View& view) {
+  const auto& R = view.cameraPose.getRotationMatrix();
+  return std::abs(R(2, 0)) < 1e-9 && std::abs(R(2, 1)) < 1e-9 && R(2, 2) > 0;
+}
+
+}  // namespace
+
 std::vector<int> segmentIdBuffer(const View& view, const std::vector<Segment>& segments) {
   const int w = view.camera.width, h = view.camera.height;
   std::vector<int> ids(static_cast<std::size_t>(w) * h, -1);
   const auto& R = view.cameraPose.getRotationMatrix();
   const double cx = view.cameraPose.x(), cy = view.cameraPose.y(), cz = view.cameraPose.z();
+  if (upright(view)) {
+    // Per column: the segments its vertical half-plane meets, nearest first; per row the
+    // first of them whose height band holds the ray at that distance (same result as the
+    // per-pixel solve below).
+    const double f = view.camera.focal(), c0 = view.camera.cy();
+    std::vector<std::pair<double, int>> hits;
+    for (int u = 0; u < w; ++u) {
+      const double az = view.camera.azimuth(u);
+      const double lx = std::cos(az), ly = std::sin(az);
+      const double dx = R(0, 0) * lx + R(0, 1) * ly, dy = R(1, 0) * lx + R(1, 1) * ly;
+      hits.clear();
+      for (std::size_t k = 0; k < segments.size(); ++k) {
+        const Segment& s = segments[k];
+        const double ex = s.bx - s.ax, ey = s.by - s.ay;
+        const double denom = dx * ey - dy * ex;
+        if (std::abs(denom) < 1e-15) continue;
+        const double wx = s.ax - cx, wy = s.ay - cy;
+        const double rho = (wx * ey - wy * ex) / denom;
+        if (!(rho > 1e-9)) continue;
+        const double q = (wx * dy - wy * dx) / denom;
+        if (q < 0 || q > 1) continue;
+        hits.emplace_back(rho, static_cast<int>(k));
+      }
+      if (hits.empty()) continue;
+      std::sort(hits.begin(), hits.end());
+      for (int v = 0; v < h; ++v) {
+        const double slope = (c0 - v) / f;  // tan(elevation) of the row
+        for (const auto& [rho, k] : hits) {
+          const double z = cz + rho * slope;
+          const Segment& s = segments[static_cast<std::size_t>(k)];
+          if (z >= s.zMin && z <= s.zMax) {
+            ids[static_cast<std::size_t>(v) * w + u] = k;
+            break;
+          }
+        }
+      }
+    }
+    return ids;
+  }
   for (int v = 0; v < h; ++v)
     for (int u = 0; u < w; ++u) {
       const auto r = view.camera.pixelToRay(u, v);
@@ -50,6 +100,47 @@ std::vector<int> segmentIdBuffer(const View& view, const std::vector<Segment>& s
   return ids;
 }
 
+namespace {
+
+double orient(double px, double py, double qx, double qy, double rx, double ry) {
+  return (qx - px) * (ry - py) - (qy - py) * (rx - px);
+}
+
+/// Conservative 2D test: may the segment p1-p2 meet the closed triangle (t0, t1, t2)? Near
+/// degenerate configurations answer yes (the exact test per texel follows).
+bool mayMeetTriangle(double p1x, double p1y, double p2x, double p2y, const double (&t)[6]) {
+  const double eps = 1e-9;
+  auto inside = [&](double x, double y) {
+    const double d0 = orient(t[0], t[1], t[2], t[3], x, y);
+    const double d1 = orient(t[2], t[3], t[4], t[5], x, y);
+    const double d2 = orient(t[4], t[5], t[0], t[1], x, y);
+    return (d0 >= -eps && d1 >= -eps && d2 >= -eps) || (d0 <= eps && d1 <= eps && d2 <= eps);
+  };
+  if (inside(p1x, p1y) || inside(p2x, p2y)) return true;
+  for (int e = 0; e < 3; ++e) {
+    const double ax = t[2 * e], ay = t[2 * e + 1];
+    const double bx = t[(2 * e + 2) % 6], by = t[(2 * e + 3) % 6];
+    const double d1 = orient(ax, ay, bx, by, p1x, p1y), d2 = orient(ax, ay, bx, by, p2x, p2y);
+    const double d3 = orient(p1x, p1y, p2x, p2y, ax, ay), d4 = orient(p1x, p1y, p2x, p2y, bx, by);
+    if (d1 * d2 <= eps && d3 * d4 <= eps) return true;
+  }
+  return false;
+}
+
+}  // namespace
+
+std::vector<int> occludersOf(const View& view, const std::vector<Segment>& segments, int self) {
+  const Segment& s = segments[static_cast<std::size_t>(self)];
+  const double tri[6] = {view.cameraPose.x(), view.cameraPose.y(), s.ax, s.ay, s.bx, s.by};
+  std::vector<int> out;
+  for (std::size_t k = 0; k < segments.size(); ++k) {
+    if (static_cast<int>(k) == self) continue;
+    const Segment& o = segments[k];
+    if (mayMeetTriangle(o.ax, o.ay, o.bx, o.by, tri)) out.push_back(static_cast<int>(k));
+  }
+  return out;
+}
+
 std::vector<long long> mappedAreas(const View& view, const std::vector<Segment>& segments) {
   std::vector<long long> areas(segments.size(), 0);
   for (int id : segmentIdBuffer(view, segments))
@@ -58,7 +149,8 @@ std::vector<long long> mappedAreas(const View& view, const std::vector<Segment>&
 }
 
 bool texelVisible(const View& view, const std::vector<Segment>& segments, int self,
-                  const mrpt::math::TPoint3D& p, double& u, double& v) {
+                  const mrpt::math::TPoint3D& p, double& u, double& v,
+                  const std::vector<int>* occluders) {
   mrpt::math::TPoint3D local;
   view.cameraPose.inverseComposePoint(p, local);
   const auto px = view.camera.pointToPixel(local);
@@ -68,11 +160,17 @@ bool texelVisible(const View& view, const std::vector<Segment>& segments, int se
   const double dx = p.x - cx, dy = p.y - cy, dz = p.z - cz;
   // Occluders strictly between the camera and p; the 1e-4 margin keeps a neighbour that
   // shares p's edge (segments meeting at a corner) from hiding it.
-  for (std::size_t k = 0; k < segments.size(); ++k) {
-    if (static_cast<int>(k) == self) continue;
+  auto hides = [&](std::size_t k) {
     const double t = hitSegment(segments[k], cx, cy, cz, dx, dy, dz, 1e-9);
-    if (t > 0 && t < 1 - 1e-4) return false;
+    return t > 0 && t < 1 - 1e-4;
+  };
+  if (occluders) {
+    for (int k : *occluders)
+      if (hides(static_cast<std::size_t>(k))) return false;
+    return true;
   }
+  for (std::size_t k = 0; k < segments.size(); ++k)
+    if (static_cast<int>(k) != self && hides(k)) return false;
   return true;
 }
 
@@ -127,13 +225,18 @@ ExtractionResult extractTextures(const std::vector<Segment>& segments,
     if (!o.fillFromOtherViews) order.resize(1);
     out.texture = cv::Mat(n, n, CV_8UC3, cv::Scalar(o.unseen[0], o.unseen[1], o.unseen[2]));
     long long seen = 0, primary = 0;
+    // Occluder candidates per view, computed when a texel first needs that view.
+    std::vector<std::vector<int>> occluders(order.size());
+    std::vector<bool> ready(order.size(), false);
     for (int row = 0; row < n; ++row)
       for (int col = 0; col < n; ++col) {
         const auto p = texelPoint(segments[s], col, row, n);
         for (std::size_t k = 0; k < order.size(); ++k) {
           const View& view = views[static_cast<std::size_t>(order[k])];
+          if (!ready[k]) occluders[k] = occludersOf(view, segments, static_cast<int>(s));
+          ready[k] = true;
           double u, v;
-          if (!texelVisible(view, segments, static_cast<int>(s), p, u, v)) continue;
+          if (!texelVisible(view, segments, static_cast<int>(s), p, u, v, &occluders[k])) continue;
           out.texture.at<cv::Vec3b>(row, col) = samplePanorama(view.image, u, v);
           ++seen;
           if (k == 0) ++primary;

@@ -38,6 +38,7 @@ struct ExtractionOptions {
 
 /// Per pixel of `view`, the index of the first segment its ray meets (-1: none), row-major.
 /// Occlusion is tested with the model's own segments (both faces of each quad are opaque).
+/// Upright cameras (no pitch or roll) are solved per column, others per pixel.
 std::vector<int> segmentIdBuffer(const View& view, const std::vector<Segment>& segments);
 
 /// Visible mapped area (pixels) of every segment in `view`: the pixels of segmentIdBuffer()
@@ -46,8 +47,14 @@ std::vector<long long> mappedAreas(const View& view, const std::vector<Segment>&
 
 /// Whether world point `p` is seen from the camera of `view` (inside the image, not on the
 /// camera axis, no other segment than `self` between the camera centre and p); sets (u, v).
+/// `occluders` (from occludersOf(), optional) restricts the occlusion test to those segments.
 bool texelVisible(const View& view, const std::vector<Segment>& segments, int self,
-                  const mrpt::math::TPoint3D& p, double& u, double& v);
+                  const mrpt::math::TPoint3D& p, double& u, double& v,
+                  const std::vector<int>* occluders = nullptr);
+
+/// The segments that may hide part of segment `self` from the camera of `view`: those meeting
+/// the floor-plan triangle (camera centre, a, b) (a superset; the exact test is per texel).
+std::vector<int> occludersOf(const View& view, const std::vector<Segment>& segments, int self);
 
 /// Bilinear sample of a panorama at (u, v) (pixel centres at integers; columns wrap around,
 /// rows are clamped).

@@ -138,8 +138,10 @@ TEST(TexturedModelAreas, AreasAgreeWithAnIndependentRenderAndSeeOcclusion) {
   std::vector<txm::Segment> segs{{0, 2, -1.5, 2, 1.5, 0.2, 1.6},
                                  {0, 1, -0.3, 1, 0.3, 0.5, 1.0},
                                  {0, -1, 1.5, 2, 1.5, 0.0, 1.6}};
-  for (const auto& pose : {CPose3D(0, 0, 1.3, 0, 0, 0), CPose3D(0.4, -0.5, 1.3, 0.7, 0, 0),
-                           CPose3D(-0.5, 0.8, 1.1, -2.0, 0, 0)}) {
+  // Upright cameras (solved per column) and tilted ones (solved per pixel).
+  for (const auto& pose :
+       {CPose3D(0, 0, 1.3, 0, 0, 0), CPose3D(0.4, -0.5, 1.3, 0.7, 0, 0),
+        CPose3D(-0.5, 0.8, 1.1, -2.0, 0, 0), CPose3D(0.2, 0.1, 1.2, 0.3, 0.12, -0.08)}) {
     const txm::View v = panoramaView(pose, 0);
     const auto fast = txm::mappedAreas(v, segs);
     const auto slow = areasByRendering(segs, v);
@@ -156,6 +158,33 @@ TEST(TexturedModelAreas, AreasAgreeWithAnIndependentRenderAndSeeOcclusion) {
   const auto without = txm::mappedAreas(v, {segs[0], segs[2]});
   EXPECT_GT(without[0], with[0] + with[1] / 2);
   EXPECT_LT(without[0], with[0] + 2 * with[1]);
+}
+
+TEST(TexturedModelAreas, OccluderCullingKeepsVisibilityExact) {
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> U(-4, 4), Z(0, 2);
+  std::vector<txm::Segment> segs;
+  for (int i = 0; i < 40; ++i) {
+    const double x = U(rng), y = U(rng), a = U(rng);
+    const double z0 = Z(rng);
+    segs.push_back({0, x, y, x + 0.8 * std::cos(a), y + 0.8 * std::sin(a), z0, z0 + 0.5});
+  }
+  const txm::View v = panoramaView(CPose3D(0.1, -0.2, 1.0, 0.4, 0, 0), 0);
+  long long visible = 0, hidden = 0;
+  for (int s = 0; s < 40; ++s) {
+    const auto occ = txm::occludersOf(v, segs, s);
+    for (int row = 0; row < 32; row += 3)
+      for (int col = 0; col < 32; col += 3) {
+        const auto p = txm::texelPoint(segs[s], col, row, 32);
+        double u1, v1, u2, v2;
+        const bool all = txm::texelVisible(v, segs, s, p, u1, v1);
+        const bool culled = txm::texelVisible(v, segs, s, p, u2, v2, &occ);
+        ASSERT_EQ(all, culled) << "segment " << s << " texel " << col << "," << row;
+        (all ? visible : hidden)++;
+      }
+  }
+  EXPECT_GT(visible, 100);
+  EXPECT_GT(hidden, 100);
 }
 
 TEST(TexturedModelSelection, TheViewOfLargestMappedAreaIsSelected) {
