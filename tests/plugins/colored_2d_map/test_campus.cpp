@@ -5,7 +5,9 @@
 //   smallest obstacle) and the robot's height (1.25 m) above the ground: precision, recall;
 // - no obstacle cell under the canopies or the monument's cross bar (solids only above the
 //   robot), while the robot's rays did sweep those cells;
-// - drivable cells that are truly occupied.
+// - drivable cells that are truly occupied;
+// - grid_astar plans on the published grid, checked collision-free against the true world;
+// - with network_slam's poses (campus_colored_map_slam.ini): nodes on its final trajectory.
 #include "campus_score.h"
 #include "occupancy.h"
 #include "route.h"
