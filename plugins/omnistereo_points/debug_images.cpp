@@ -7,6 +7,10 @@ namespace strata::omnistereo_points {
 
 cv::Mat renderDisparity(const cv::Mat& disparity, double maxDisparity) {
   cv::Mat out(disparity.size(), CV_8U, cv::Scalar(0));
+  if (maxDisparity <= 0)
+    for (int r = 0; r < disparity.rows; ++r)
+      for (int c = 0; c < disparity.cols; ++c)
+        if (disparity.at<float>(r, c) > maxDisparity) maxDisparity = disparity.at<float>(r, c);
   const double scale = maxDisparity > 0 ? 200.0 / maxDisparity : 0.0;
   for (int r = 0; r < disparity.rows; ++r) {
     const float* in = disparity.ptr<float>(r);

@@ -8,7 +8,8 @@
 namespace strata::omnistereo_points {
 
 /// 8-bit picture of a disparity image (CV_32F, NaN: no match): 0 for no match, else
-/// 55 + 200 * d / maxDisparity (clamped), so that a match is never black.
+/// 55 + 200 * d / maxDisparity (clamped), so that a match is never black. maxDisparity <= 0:
+/// the largest disparity of the image (full contrast).
 cv::Mat renderDisparity(const cv::Mat& disparity, double maxDisparity);
 
 /// The upper panorama above its disparity picture (both 8-bit grey, same size).

@@ -302,12 +302,11 @@ void OmniStereoPointsSensor::process(Frame& frame) {
 }
 
 void OmniStereoPointsSensor::save() {
-  const double maxD = matcher_->params().minDisparity + matcher_->params().numDisparities;
   for (const DebugFrame& d : debug_) {
     char name[64];
     std::snprintf(name, sizeof name, "frame_%06zu_disparity.png", d.index);
     const std::string path = joinPath(context().outputDir, name);
-    const cv::Mat img = stackWithPanorama(d.upperGray, renderDisparity(d.disparity, maxD));
+    const cv::Mat img = stackWithPanorama(d.upperGray, renderDisparity(d.disparity, 0.0));
     writeAtomically(path, [&](const std::string& tmp) {
       bool ok = false;
       try {
