@@ -1,8 +1,9 @@
-// The urban 3D-laser system (configs/urban_3dlaser.ini) on the simulated campus, checked against
-// the true 3D world: the planned paths never bring the robot's footprint cylinder (radius 0.40 m,
-// height 1.25 m) into contact with a solid, the path along the route's north side drives under
-// the monument's cross bar (which the shortest route does), and the path across the bike rack
-// goes around the bikes, under a rack tree's canopy.
+// The urban 3D-laser system on the simulated campus (configs/urban_3dlaser_ompl.ini: the main
+// job's pipeline with both A* and OMPL's RRT* on each planning problem), checked against the true
+// 3D world: no planned path brings the robot's footprint cylinder (radius 0.40 m, height
+// 1.25 m) into contact with a solid, the paths along the route's north side drive under the
+// monument's cross bar (which the shortest route does), and the paths across the bike rack go
+// around the bikes, under a rack tree's canopy.
 #include "occupancy.h"
 #include "scene.h"
 #include "world_parser.h"
@@ -60,7 +61,7 @@ const UrbanRun& urbanRun() {
     UrbanRun r;
     r.dir = strata::testing::makeTempFolder("strata-urban");
     const auto res = strata::test::runStrata(
-        "run " + strata::test::shellQuote(kRoot + "/configs/urban_3dlaser.ini") + " -o " +
+        "run " + strata::test::shellQuote(kRoot + "/configs/urban_3dlaser_ompl.ini") + " -o " +
         strata::test::shellQuote(r.dir.string()) + " --overwrite");
     if (res.exitCode != 0) throw std::runtime_error("strata run failed: " + res.err);
     r.json = nlohmann::json::parse(strata::test::readFile((r.dir / "run.json").string()));
@@ -74,19 +75,15 @@ const Scene& campus() {
   return scene;
 }
 
-class UrbanSystem : public ::testing::Test {
- protected:
-  void SetUp() override {
-    if (!fs::exists(kRoot + "/datasets/worlds/generated/campus_acquisition.rawlog.gz"))
-      GTEST_SKIP() << "the generated campus rawlog is absent (datasets/worlds/generate_rawlogs.sh)";
-  }
-};
+bool haveRawlog() {
+  return fs::exists(kRoot + "/datasets/worlds/generated/campus_acquisition.rawlog.gz");
+}
 
-TEST_F(UrbanSystem, PathUnderTheMonumentNeverCollides) {
-  const UrbanRun& run = urbanRun();
-  ASSERT_EQ(run.json["plans"]["astar_monument"]["status"], "found");
-  const Path path = readPathCsv(run.dir / "astar_monument" / "path.csv");
-  ASSERT_GT(path.size(), 10u);
+void checkMonumentPath(const UrbanRun& run, const std::string& name) {
+  SCOPED_TRACE(name);
+  ASSERT_EQ(run.json["plans"][name]["status"], "found");
+  const Path path = readPathCsv(run.dir / name / "path.csv");
+  ASSERT_GE(path.size(), 2u);  // A*: a dense spline; RRT*: a simplified polyline
   std::pair<double, double> where;
   EXPECT_FALSE(pathCollides(campus(), path, kRobot, 0.02, &where))
       << "collides at " << where.first << ", " << where.second;
@@ -105,11 +102,11 @@ TEST_F(UrbanSystem, PathUnderTheMonumentNeverCollides) {
   EXPECT_LT(length(path), 20.0 * 1.05);
 }
 
-TEST_F(UrbanSystem, PathAcrossTheRackGoesAroundTheBikesUnderACanopy) {
-  const UrbanRun& run = urbanRun();
-  ASSERT_EQ(run.json["plans"]["astar_rack"]["status"], "found");
-  const Path path = readPathCsv(run.dir / "astar_rack" / "path.csv");
-  ASSERT_GT(path.size(), 10u);
+void checkRackPath(const UrbanRun& run, const std::string& name) {
+  SCOPED_TRACE(name);
+  ASSERT_EQ(run.json["plans"][name]["status"], "found");
+  const Path path = readPathCsv(run.dir / name / "path.csv");
+  ASSERT_GE(path.size(), 2u);
   // The straight line runs through the parked bikes: the check is not vacuous.
   EXPECT_TRUE(pathCollides(campus(), {path.front(), path.back()}, kRobot, 0.02, nullptr));
   std::pair<double, double> where;
@@ -118,27 +115,35 @@ TEST_F(UrbanSystem, PathAcrossTheRackGoesAroundTheBikesUnderACanopy) {
   // Around the rack's west or east end, which lie under the rack trees' canopies.
   bool underCanopy = false;
   for (const auto& [x, y] : path)
-    underCanopy = underCanopy || std::hypot(x - 23.5, y - 25) < 3.0 ||
-                  std::hypot(x - 36.5, y - 25) < 2.8;
+    underCanopy =
+        underCanopy || std::hypot(x - 23.5, y - 25) < 3.0 || std::hypot(x - 36.5, y - 25) < 2.8;
   EXPECT_TRUE(underCanopy);
 }
 
-// Issue figure: ATE <= 0.10 m RMS with odometry noise that alone drifts more than 1 m.
-TEST_F(UrbanSystem, SlamAteGoalWithOdometryThatDriftsOverAMetre) {
+// One test (one run of the pipeline, about 8 s) for every figure.
+TEST(UrbanSystem, PathsAndTrajectoryAgainstTheTrueWorld) {
+  if (!haveRawlog())
+    GTEST_SKIP() << "the generated campus rawlog is absent (datasets/worlds/generate_rawlogs.sh)";
   const UrbanRun& run = urbanRun();
-  EXPECT_LE(run.json["metrics"]["ground_truth"]["ate_m"]["rmse"].get<double>(), 0.10);
+  for (const char* planner : {"astar_", "rrt_"}) {
+    checkMonumentPath(run, std::string(planner) + "monument");
+    checkRackPath(run, std::string(planner) + "rack");
+  }
 
+  // Issue figure: ATE <= 0.10 m RMS with odometry noise that alone drifts more than 1 m.
+  EXPECT_LE(run.json["metrics"]["ground_truth"]["ate_m"]["rmse"].get<double>(), 0.10);
   const fs::path dir = strata::testing::makeTempFolder("strata-urban-odometry");
   strata::test::writeFile((dir / "odometry.ini").string(),
                           "[pipeline]\nsources = log\npose_source = odometry\n\n[log]\n"
-                          "plugin = rawlog_source\nlabels = none\nfile = " + kRoot +
-                              "/datasets/worlds/generated/campus_acquisition.rawlog.gz\n");
+                          "plugin = rawlog_source\nlabels = none\nfile = " +
+                              kRoot + "/datasets/worlds/generated/campus_acquisition.rawlog.gz\n");
   const auto res = strata::test::runStrata("run " + (dir / "odometry.ini").string() + " -o " +
                                            (dir / "run").string());
   ASSERT_EQ(res.exitCode, 0) << res.err;
   const auto odo = nlohmann::json::parse(strata::test::readFile((dir / "run/run.json").string()));
   EXPECT_GT(odo["metrics"]["ground_truth"]["ate_m"]["max"].get<double>(), 1.0);
   fs::remove_all(dir);
+  fs::remove_all(run.dir);
 }
 
 }  // namespace
