@@ -8,3 +8,10 @@ strata_add_test(test_ompl_planner
   LIBRARIES strata_ompl_planner_core strata_grid_astar_core strata::framework
   LABELS unit)
 target_compile_options(test_ompl_planner PRIVATE -Wall -Wextra)
+
+# The plugin library as the host loads it (manifest, schema, factory), planning on a product.
+strata_add_test(test_ompl_planner_library
+  SOURCES test_ompl_planner_library.cpp
+  LIBRARIES strata::framework mrpt::maps
+  LABELS integration)
+add_dependencies(test_ompl_planner_library strata_ompl_planner)
