@@ -88,6 +88,28 @@ std::size_t removeSmallClusters(cv::Mat& obstacle, const cv::Mat& free, int minC
   return removed;
 }
 
+std::size_t fillSmallHoles(cv::Mat& obstacle, int minCells) {
+  if (minCells <= 1 || obstacle.empty()) return 0;
+  cv::Mat open = obstacle == 0;
+  cv::Mat labels, stats, centroids;
+  const int n = cv::connectedComponentsWithStats(open, labels, stats, centroids, 4, CV_32S);
+  std::vector<char> fill(static_cast<std::size_t>(n), 0);
+  std::size_t filled = 0;
+  for (int i = 1; i < n; ++i)
+    if (stats.at<int>(i, cv::CC_STAT_AREA) < minCells) {
+      fill[static_cast<std::size_t>(i)] = 1;
+      ++filled;
+    }
+  if (!filled) return 0;
+  for (int r = 0; r < obstacle.rows; ++r) {
+    const int* l = labels.ptr<int>(r);
+    unsigned char* o = obstacle.ptr<unsigned char>(r);
+    for (int c = 0; c < obstacle.cols; ++c)
+      if (fill[static_cast<std::size_t>(l[c])]) o[c] = 1;
+  }
+  return filled;
+}
+
 cv::Mat externalEnergy(const cv::Mat& obstacleImage, double sigma, GaussianScale scale) {
   cv::Mat image;
   obstacleImage.convertTo(image, CV_32F);
@@ -158,6 +180,7 @@ LayerMaps buildLayerMaps(const mrpt::maps::COccupancyGridMap2D& lrf,
     m.obstacle[l] /= 255;
     m.clustersRemoved[l] =
         removeSmallClusters(m.obstacle[l], m.lrfFree, o.minClusterCells, m.cellsRemoved[l]);
+    m.holesFilled[l] = fillSmallHoles(m.obstacle[l], o.minHoleCells);
   }
 
   // The 2D free space: free for the LRF and no obstacle in any layer.

@@ -63,8 +63,11 @@ struct LayerOptions {
   /// Layer bounds (Sec. IV-A): layer 1 = [b0, b1), 2 = [b1, b2), 3 = [b2, b3) of height above
   /// the floor; layer 0 is the LRF (below b0).
   std::array<double, 4> bounds{0.60, 0.85, 1.20, 1.60};
-  int minVoxels = 1;           ///< a cell with at least this many voxels is an obstacle cell
-  int minClusterCells = 4;     ///< clusters in free space smaller than this are removed (Sec. IV-A)
+  int minVoxels = 1;        ///< a cell with at least this many voxels is an obstacle cell
+  int minClusterCells = 4;  ///< clusters in free space smaller than this are removed (Sec. IV-A)
+  /// Holes (4-connected) with fewer cells in a layer's obstacle cells are filled: sparse voxels
+  /// leave pores, e.g. in a desk top (not in the paper).
+  int minHoleCells = 4;
   double gridOccupied = 0.65;  ///< LRF grid: p(occupied) >= this is an obstacle cell (layer 0)
   double gridFree = 0.35;      ///< LRF grid: p(occupied) <= this is free space
   std::array<double, kLayers> sigma{4.0, 6.0, 6.0, 6.0};  ///< eq. 7 sigma per layer, pixels
@@ -84,7 +87,7 @@ struct LayerMaps {
   std::array<cv::Mat, kLayers> external;      ///< CV_32F eq. 7: -G * I_obs
   std::array<cv::Mat, kLayers> freeDistance;  ///< CV_32F eq. 9: D_2 in pixels, 0 outside
   std::array<std::size_t, kLayers> voxels{};  ///< voxels binned into each layer
-  std::array<std::size_t, kLayers> clustersRemoved{}, cellsRemoved{};
+  std::array<std::size_t, kLayers> clustersRemoved{}, cellsRemoved{}, holesFilled{};
   std::size_t voxelsOutside = 0;  ///< voxels outside the raster or every layer's height band
 };
 
@@ -98,6 +101,10 @@ LayerMaps buildLayerMaps(const mrpt::maps::COccupancyGridMap2D& lrf,
 /// `free`. Returns the number of clusters removed and adds the cells to `cellsRemoved`.
 std::size_t removeSmallClusters(cv::Mat& obstacle, const cv::Mat& free, int minCells,
                                 std::size_t& cellsRemoved);
+
+/// Fill the 4-connected components of non-obstacle cells with fewer than `minCells` cells.
+/// Returns the number of holes filled.
+std::size_t fillSmallHoles(cv::Mat& obstacle, int minCells);
 
 /// Eq. 7: -G * image with a Gaussian of `sigma` pixels (zero outside the raster).
 cv::Mat externalEnergy(const cv::Mat& obstacleImage, double sigma, GaussianScale scale);

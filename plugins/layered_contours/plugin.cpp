@@ -50,6 +50,11 @@ ParamSchema LayeredContoursMapper::schema() {
       .describe(
           "Obstacle clusters lying in free space with fewer cells are removed (Sec. IV-A; size not "
           "given in the paper)");
+  s.integer("min_hole_cells", 4)
+      .range(0, 100000)
+      .describe(
+          "Layers 1-3: holes with fewer cells in the obstacle cells are filled (pores of sparse "
+          "voxels; not in the paper)");
   s.real("grid_occupied", 0.6)
       .range(0.5, 1)
       .describe("LRF grid: p(occupied) at or above this is a layer-0 obstacle cell");
@@ -90,8 +95,9 @@ ParamSchema LayeredContoursMapper::schema() {
           "space");
   s.choice("free_space", "layer_only", {"per_layer", "combined", "layer_only"})
       .describe(
-          "Eq. 9 free space: LRF-free cells without this layer's obstacles, or without any "
-          "layer's");
+          "Eq. 9 free space of layers 1-3: cells without this layer's obstacles connected to the "
+          "LRF's free space (layer_only), LRF-free minus this layer's (per_layer) or any layer's "
+          "obstacles (combined)");
   s.real("k", 15).unitIs("px").min(0).describe(
       "Eq. 6 constant k (not given in the paper: the 75 cm segment length in 5 cm pixels)");
   s.real("alpha1", 0.5).min(0).describe("Eq. 3 first minimisation: alpha (paper 0.5)");
@@ -148,6 +154,7 @@ void LayeredContoursMapper::configure(const Params& p) {
           std::string("must be above ") + keys[i - 1] + " (" + p.values().at(keys[i - 1]) + ")");
   lo.minVoxels = static_cast<int>(p.getInt("min_voxels"));
   lo.minClusterCells = static_cast<int>(p.getInt("min_cluster_cells"));
+  lo.minHoleCells = static_cast<int>(p.getInt("min_hole_cells"));
   lo.gridOccupied = p.getReal("grid_occupied");
   lo.gridFree = p.getReal("grid_free");
   if (!(lo.gridFree < lo.gridOccupied))
@@ -301,6 +308,7 @@ Report LayeredContoursMapper::report() const {
     r.numbers[p + "voxels"] = static_cast<double>(m.voxels[l]);
     r.numbers[p + "obstacle_cells"] = cv::countNonZero(m.obstacle[l]);
     r.numbers[p + "clusters_removed"] = static_cast<double>(m.clustersRemoved[l]);
+    r.numbers[p + "holes_filled"] = static_cast<double>(m.holesFilled[l]);
   }
   r.numbers["voxels_outside_layers"] = static_cast<double>(m.voxelsOutside);
   r.numbers["rounds_first"] = static_cast<double>(result_->stats.rounds[0]);

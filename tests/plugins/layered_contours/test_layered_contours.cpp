@@ -135,6 +135,17 @@ TEST(LayeredContoursLayers, SmallClustersInFreeSpaceAreRemoved) {
   EXPECT_EQ(obstacle.at<unsigned char>(2, 2), 0);
 }
 
+TEST(LayeredContoursLayers, SmallHolesInObstaclesAreFilled) {
+  cv::Mat obstacle(20, 20, CV_8U, cv::Scalar(0));
+  obstacle(cv::Rect(2, 2, 10, 10)).setTo(1);
+  obstacle.at<unsigned char>(5, 5) = 0;     // a pore: filled
+  obstacle(cv::Rect(7, 7, 3, 3)).setTo(0);  // a 9-cell hole: kept
+  EXPECT_EQ(fillSmallHoles(obstacle, 4), 1u);
+  EXPECT_EQ(obstacle.at<unsigned char>(5, 5), 1);
+  EXPECT_EQ(obstacle.at<unsigned char>(8, 8), 0);
+  EXPECT_EQ(cv::countNonZero(obstacle), 100 - 9);
+}
+
 TEST(LayeredContoursLayers, VoxelsAreBinnedIntoTheirHeightBand) {
   Corridor c = makeCorridor();
   c.voxels.push_back(Point3{5.0, 0.0, 0.3});   // below layer 1: not binned
