@@ -12,4 +12,9 @@ if(TARGET strata_sim_world_core)
     LABELS integration)
   target_compile_definitions(test_layered_contours_office PRIVATE
     STRATA_WORLDS_DIR="${PROJECT_SOURCE_DIR}/datasets/worlds")
+  # With occupancy_grid_2d built: also the LRF grid as the pipeline makes it.
+  if(TARGET strata_occupancy_grid_2d_core)
+    target_link_libraries(test_layered_contours_office PRIVATE strata_occupancy_grid_2d_core)
+    target_compile_definitions(test_layered_contours_office PRIVATE STRATA_LC_WITH_GRID_BUILDER)
+  endif()
 endif()

@@ -2,6 +2,9 @@
 // band (office.world, route `acquisition`).
 #include "contours.h"
 #include "office_scene.h"
+#ifdef STRATA_LC_WITH_GRID_BUILDER
+#include "simulated_lrf_grid.h"
+#endif
 
 #include <gtest/gtest.h>
 
@@ -88,3 +91,29 @@ TEST(LayeredContoursOffice, SparseAndNoisyVoxelsStillGiveTheTrueBoundary) {
   std::printf("clusters removed: %zu of %zu spurious voxels\n", removed, spurious);
   EXPECT_LT(sumFinal, sumInit);
 }
+
+#ifdef STRATA_LC_WITH_GRID_BUILDER
+TEST(LayeredContoursOffice, WithTheSimulatedLrfAndTheMrptGrid) {
+  // The LRF grid of the pipeline (sim_world LRF + occupancy_grid_2d): a 180 deg front scanner,
+  // so the free space is what the robot saw ahead of it.
+  OfficeScene s = scene();
+  s.lrf = simulatedLrfGrid(s);
+  ContourOptions o;
+  const ContourResult r = computeContours(s.lrf, s.voxels, s.route, o);
+  const TruthBoundary truth = makeTruthBoundary(s, o.layers);
+  double sumInit = 0, sumFinal = 0;
+  std::size_t n = 0;
+  for (const auto& c : r.initial) n += c.size();
+  for (int l = 0; l < kLayers; ++l) {
+    const double init = meanBoundaryDistance(truth, l, r.maps.raster, r.initial);
+    const double fin = meanBoundaryDistance(truth, l, r.maps.raster, r.final[l]);
+    std::printf("simulated LRF, layer %d: initial %.3f m, final %.3f m\n", l, init, fin);
+    sumInit += init;
+    sumFinal += fin;
+    EXPECT_LT(fin, 0.10) << "layer " << l;
+  }
+  std::printf("control points per layer: %zu\n", n);
+  EXPECT_GT(n, 40u);
+  EXPECT_LT(sumFinal, sumInit);
+}
+#endif
