@@ -11,6 +11,7 @@
 #include <strata/testing.h>
 
 #include <mrpt/obs/CObservationStereoImages.h>
+#include <mrpt/opengl/CSetOfTexturedTriangles.h>
 
 #include <gtest/gtest.h>
 #include <opencv2/imgcodecs.hpp>
@@ -421,6 +422,16 @@ TEST(TexturedModelPlugin, WritesTheModelFilesOfTheContract) {
   ASSERT_GT(scene.size(), 2u);
   EXPECT_EQ(static_cast<unsigned char>(scene[0]), 0x1f);  // gzip
   EXPECT_EQ(static_cast<unsigned char>(scene[1]), 0x8b);
+  // The scene reads back (as SceneViewer3D would) with the segments' textures.
+  mrpt::opengl::COpenGLScene back;
+  ASSERT_TRUE(back.loadFromFile(dir + "/model.3Dscene"));
+  for (const char* name : {"layer0_seg0", "layer3_seg1", "floor", "ceiling"})
+    EXPECT_TRUE(back.getByName(name)) << name;
+  const auto seg1 = std::dynamic_pointer_cast<mrpt::opengl::CSetOfTexturedTriangles>(
+      back.getByName("layer3_seg1"));
+  ASSERT_TRUE(seg1);
+  EXPECT_EQ(seg1->getTrianglesCount(), 2u);
+  EXPECT_EQ(seg1->getTextureImage().getWidth(), 256u);
   // One candidate per frame with a stereo pair.
   const std::string tum = readAll(dir + "/candidates.tum");
   EXPECT_EQ(std::count(tum.begin(), tum.end(), '\n'), 3);
