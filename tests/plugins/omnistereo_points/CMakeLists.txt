@@ -17,3 +17,15 @@ if(TARGET strata_sim_world_core)
   target_compile_definitions(test_omnistereo_points_office PRIVATE
     STRATA_WORLDS_DIR="${PROJECT_SOURCE_DIR}/datasets/worlds")
 endif()
+
+# Through the `strata` command with the simulator's source plugin (both plugin libraries loaded
+# by the host).
+if(TARGET strata AND TARGET strata_sim_world)
+  strata_add_test(test_omnistereo_points_pipeline
+    SOURCES test_pipeline.cpp
+    LABELS integration)
+  target_compile_definitions(test_omnistereo_points_pipeline PRIVATE
+    STRATA_WORLDS_DIR="${PROJECT_SOURCE_DIR}/datasets/worlds")
+  add_dependencies(test_omnistereo_points_pipeline strata strata_omnistereo_points
+                   strata_sim_world)
+endif()

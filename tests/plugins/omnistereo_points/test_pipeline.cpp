@@ -1,0 +1,90 @@
+// omnistereo_points through the `strata` command: sim_omnistereo on the office ->
+// omnistereo_points (the plugin library loaded by the host), figures in run.json, the disparity
+// pictures written in save(); a bad parameter is a config error (exit 2) naming the key.
+#include <gtest/gtest.h>
+
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <regex>
+#include <sstream>
+#include <string>
+
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string readFile(const fs::path& p) {
+  std::ifstream in(p);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+/// The number `"key": value` in the block of `instance` inside run.json's reports.
+double reportNumber(const std::string& json, const std::string& instance, const std::string& key) {
+  const auto reports = json.find("\"reports\"");
+  if (reports == std::string::npos) return -1;
+  const auto block = json.find("\"" + instance + "\"", reports);
+  if (block == std::string::npos) return -1;
+  const std::regex number("\"" + key + "\": *([-0-9.eE+]+)");
+  std::smatch m;
+  const std::string tail = json.substr(block);
+  if (!std::regex_search(tail, m, number)) return -1;
+  return std::stod(m[1]);
+}
+
+struct RunOutcome {
+  int exitCode = -1;
+  std::string json, log;
+  fs::path dir;
+};
+
+RunOutcome runPipeline(const std::string& name, const std::string& extra) {
+  const fs::path dir =
+      fs::temp_directory_path() / ("strata-omni-" + name + "-" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const fs::path config = dir / "omni.ini";
+  std::ofstream(config) << "[pipeline]\nsources = sim\nsensors = stereo\n\n"
+                        << "[sim]\nplugin = sim_omnistereo\nworld = " << STRATA_WORLDS_DIR
+                        << "/office.world\nfirst_position = 20\nlast_position = 22\n\n"
+                        << "[stereo]\nplugin = omnistereo_points\ninput_label = OMNISTEREO\n"
+                        << extra;
+  const std::string cmd = std::string(STRATA_CLI) + " run " + config.string() + " -o " +
+                          (dir / "run").string() + " > " + (dir / "log.txt").string() + " 2>&1";
+  RunOutcome r;
+  const int status = std::system(cmd.c_str());
+  r.exitCode = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  r.json = readFile(dir / "run" / "run.json");
+  r.log = readFile(dir / "log.txt");
+  r.dir = dir;
+  return r;
+}
+
+}  // namespace
+
+TEST(OmniStereoPipeline, SimulatedOfficeThroughTheHost) {
+  const RunOutcome r = runPipeline("office", "debug_frames = 1\n");
+  ASSERT_EQ(r.exitCode, 0) << r.log;
+  EXPECT_EQ(reportNumber(r.json, "stereo", "frames"), 3);
+  EXPECT_GT(reportNumber(r.json, "stereo", "mean_matched_fraction"), 0.7) << r.json;
+  EXPECT_GT(reportNumber(r.json, "stereo", "mean_points"), 50000);
+  const double sigma = reportNumber(r.json, "stereo", "mean_median_sigma_range_m");
+  EXPECT_GT(sigma, 0.01);
+  EXPECT_LT(sigma, 0.2);
+  EXPECT_TRUE(fs::exists(r.dir / "run" / "stereo" / "frame_000001_disparity.png"));
+  EXPECT_FALSE(fs::exists(r.dir / "run" / "stereo" / "frame_000000_disparity.png"));
+  fs::remove_all(r.dir);
+}
+
+TEST(OmniStereoPipeline, BadParameterIsAConfigErrorNamingTheKey) {
+  const RunOutcome r = runPipeline("bad", "num_disparities = 70\n");
+  EXPECT_EQ(r.exitCode, 2) << r.log;
+  EXPECT_NE(r.log.find("num_disparities"), std::string::npos) << r.log;
+  EXPECT_NE(r.log.find("multiple of 16"), std::string::npos) << r.log;
+  fs::remove_all(r.dir);
+}
