@@ -247,14 +247,9 @@ void ColoredMapMapper::save() {
   });
 
   occupancy_grid_2d::saveGridmapGz(*published_, joinPath(dir, "grid.gridmap.gz"));
-  // grid_astar's renderer marks a start and a goal: here the first and the last node.
-  const Point first = nodes.empty() ? Point(costGrid_->xMin(), costGrid_->yMin()) : nodes.front();
-  const Point last = nodes.empty() ? first : nodes.back();
-  std::snprintf(caption, sizeof caption,
-                "%s: grid from %zu obstacle points; start/goal marks = first/last node",
+  std::snprintf(caption, sizeof caption, "%s: grid from %zu obstacle points",
                 productName_.c_str(), grid_->hitPoints);
-  const auto gridPicture =
-      grid_astar::renderPlan(*costGrid_, nullptr, first, last, gridCellPixels_, caption);
+  const auto gridPicture = grid_astar::renderZones(*costGrid_, gridCellPixels_, caption);
   const std::string gridPng = joinPath(dir, "grid.png");
   writeAtomically(gridPng, [&](const std::string& tmp) {
     if (!gridPicture.saveToFile(tmp)) throw OutputError(gridPng, "cannot write the PNG");

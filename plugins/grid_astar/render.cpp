@@ -104,9 +104,11 @@ mrpt::img::CImage renderPlan(const CostGrid& grid, const GridPlan* plan, const P
     polyline(plan->rawPath, kRawPath, 1);
     polyline(plan->path, kPath, static_cast<unsigned>(std::max(2, std::max(mapW, mapH) / 600)));
   }
-  const int mark = std::max({3, 2 * k, std::max(mapW, mapH) / 150});  // visible on big maps
-  img.drawCircle(px(start), py(start), mark, kStart, 2);
-  img.drawCircle(px(goal), py(goal), mark, kGoal, 2);
+  if (plan) {
+    const int mark = std::max({3, 2 * k, std::max(mapW, mapH) / 150});  // visible on big maps
+    img.drawCircle(px(start), py(start), mark, kStart, 2);
+    img.drawCircle(px(goal), py(goal), mark, kGoal, 2);
+  }
 
   // Legend panel.
   const int y0 = mapH + 6;
@@ -125,10 +127,12 @@ mrpt::img::CImage renderPlan(const CostGrid& grid, const GridPlan* plan, const P
     entries.push_back({kUnknownLethal, "unknown (lethal)", false});
   else
     entries.push_back({kUnknown, "unknown (traversable)", false});
-  entries.push_back({kPath, "path (spline)", true});
-  entries.push_back({kRawPath, "A* cells", true});
-  entries.push_back({kStart, "start", false});
-  entries.push_back({kGoal, "goal", false});
+  if (plan) {
+    entries.push_back({kPath, "path (spline)", true});
+    entries.push_back({kRawPath, "A* cells", true});
+    entries.push_back({kStart, "start", false});
+    entries.push_back({kGoal, "goal", false});
+  }
   const int colW = 290, rowH = 16;
   for (std::size_t i = 0; i < entries.size(); ++i) {
     const int col = static_cast<int>(i / 5), row = static_cast<int>(i % 5);
@@ -155,6 +159,10 @@ mrpt::img::CImage renderPlan(const CostGrid& grid, const GridPlan* plan, const P
   img.textOut(16 + barPx, barY, res, TColor(0, 0, 0));
   if (!caption.empty()) img.textOut(8, barY + 18, caption, TColor(0, 0, 0));
   return img;
+}
+
+mrpt::img::CImage renderZones(const CostGrid& grid, int cellPixels, const std::string& caption) {
+  return renderPlan(grid, nullptr, Point(0, 0), Point(0, 0), cellPixels, caption);
 }
 
 std::string pathCsv(const std::vector<Point>& points) {

@@ -13,10 +13,14 @@
 namespace strata::grid_astar {
 
 /// Render the grid's zones (one `cellPixels`-square block per cell, north up) and, when `plan`
-/// is given, its raw cell path (light blue) and smoothed path (blue), start and goal; a legend
+/// is given, its raw cell path (light blue) and smoothed path (blue), start and goal (all three
+/// left out without a plan); a legend
 /// panel under the map names the colours and carries a scale bar, the resolution and `caption`.
 mrpt::img::CImage renderPlan(const CostGrid& grid, const GridPlan* plan, const Point& start,
                              const Point& goal, int cellPixels, const std::string& caption);
+
+/// The grid's zones alone (no plan, start or goal), with the same legend, scale bar and caption.
+mrpt::img::CImage renderZones(const CostGrid& grid, int cellPixels, const std::string& caption);
 
 /// "x,y" header and one "x,y" line per point (metres, map frame, 6 decimals).
 std::string pathCsv(const std::vector<Point>& points);
