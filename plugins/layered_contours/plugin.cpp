@@ -231,6 +231,8 @@ void LayeredContoursMapper::compute() {
       context().products->get<mrpt::maps::CSimplePointsMap>(voxelsName_, context().instance);
   const auto grid =
       context().products->get<mrpt::maps::COccupancyGridMap2D>(gridName_, context().instance);
+  usedVoxels_ = voxels;
+  usedGrid_ = grid;
   std::vector<Point3> pts;
   pts.reserve(voxels->size());
   for (std::size_t i = 0; i < voxels->size(); ++i) {
@@ -270,6 +272,14 @@ void LayeredContoursMapper::save() {
   if (!result_) {
     computedAtSave_ = true;
     compute();
+  } else {
+    auto& pr = *context().products;
+    const std::shared_ptr<const void> v = pr.find<mrpt::maps::CSimplePointsMap>(voxelsName_);
+    const std::shared_ptr<const void> g = pr.find<mrpt::maps::COccupancyGridMap2D>(gridName_);
+    if (v != usedVoxels_ || g != usedGrid_) {
+      recomputedAtSave_ = true;
+      compute();
+    }
   }
   const std::string dir = context().outputDir;
   writeTextFile(joinPath(dir, basename_ + ".csv"), segmentsCsv(initial_, final_));
@@ -297,6 +307,10 @@ Report LayeredContoursMapper::report() const {
     r.texts["note"] =
         "inputs were published after this mapper's finalize(): contours computed in save(); list "
         "this mapper after the voxel and grid mappers to publish them for planners";
+  if (recomputedAtSave_)
+    r.texts["note"] =
+        "an input was published again after this mapper's finalize(): contours recomputed in "
+        "save(); list this mapper after the voxel and grid mappers";
   if (!result_) return r;
   const auto& m = result_->maps;
   std::size_t controlPoints = 0;

@@ -52,6 +52,10 @@ class LayeredContoursMapper : public Mapper {
   std::optional<ContourResult> result_;
   std::vector<PlaneSegment> initial_, final_;
   std::shared_ptr<std::vector<mrpt::math::TPolygon3D>> product_;
+  /// The inputs the contours were computed from: when a producer publishes again after this
+  /// mapper's finalize() (a later mapper in the config), save() computes the contours again.
+  std::shared_ptr<const void> usedVoxels_, usedGrid_;
+  bool recomputedAtSave_ = false;
 };
 
 }  // namespace strata::layered_contours

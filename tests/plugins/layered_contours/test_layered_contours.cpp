@@ -329,6 +329,28 @@ TEST(LayeredContoursPlugin, InputsPublishedAfterItsFinalizeAreUsedInSave) {
   fs::remove_all(h.outputDir());
 }
 
+TEST(LayeredContoursPlugin, InputsPublishedAgainAfterItsFinalizeAreRecomputedInSave) {
+  // A voxel mapper that publishes intermediate maps and comes later in the config: the
+  // contours of finalize() are from the stale map; save() must use the final one.
+  const Corridor c = makeCorridor(false);
+  const Corridor withTable = makeCorridor(true);
+  strata::Products products;
+  products.put("voxels.obstacles", pointsOf(c.voxels), "voxels");
+  products.put("grid.grid", std::make_shared<mrpt::maps::COccupancyGridMap2D>(c.grid), "grid");
+  strata::testing::Harness<LayeredContoursMapper> h({}, &products, "contours");
+  strata::Trajectory t;
+  for (std::size_t i = 0; i < c.route.size(); ++i) h.plugin().process(frameAt(i, c.route[i]), t);
+  h.plugin().finalize();
+  const std::size_t before = h.plugin().result()->maps.voxels[1];
+  products.put("voxels.obstacles", pointsOf(withTable.voxels), "voxels");
+  h.plugin().save();
+  EXPECT_GT(h.plugin().result()->maps.voxels[1], before);
+  EXPECT_EQ(h.plugin().report().texts.count("note"), 1u);
+  const auto quads = products.get<std::vector<mrpt::math::TPolygon3D>>("contours.segments", "t");
+  EXPECT_EQ(quads->size(), h.plugin().finalSegments().size());
+  fs::remove_all(h.outputDir());
+}
+
 TEST(LayeredContoursPlugin, MissingProductIsAnErrorNamingIt) {
   strata::Products products;
   strata::testing::Harness<LayeredContoursMapper> h({{"grid", "lrf.map"}}, &products, "contours");
