@@ -27,7 +27,9 @@ ParamSchema OmplPlanner::schema() {
            {"rrt_star", "prm_star", "rrt_connect", "bit_star", "informed_rrt_star"})
       .describe("OMPL planner: RRT*, PRM*, RRT-Connect, BIT* or informed RRT*");
   s.choice("objective", "cost", {"cost", "length"})
-      .describe("Minimise the grid cost (length x avoid/unknown cost factors) or the length");
+      .describe(
+          "Minimise the grid cost (length x avoid/unknown cost factors) or the length "
+          "(BIT*: always the length, see README)");
   // The cost grid: grid_astar's parameters, names and defaults (paper 001, III.B / IV.B).
   s.real("robot_radius", 0.3)
       .unitIs("m")
