@@ -256,7 +256,11 @@ Surface TexturedModelMapper::surface(const std::string& prefix, double z,
 }
 
 void TexturedModelMapper::compute() {
-  const auto polys = context().products->get<Polygons>(segmentsName_, context().instance);
+  const auto polys = context().products->find<Polygons>(segmentsName_);
+  if (!polys)
+    throw Error("product '" + segmentsName_ + "' needed by '" + context().instance +
+                "' has not been published (list this mapper after the layered_contours instance "
+                "in [pipeline] mappers, and check the `segments` key)");
   const auto segments =
       segmentsFromPolygons(*polys, bands_, "product '" + segmentsName_ + "' polygon");
   views_.clear();
