@@ -119,27 +119,19 @@ GeometryMatch matchDistributions(const DistanceDistribution& model,
   const int n = local.bins;
   if (model.bins != n || n <= 0) return best;
   best.comparedBins = local.observedCount();
-  // Model values repeated twice so that bin i + shift needs no modulo; unobserved local bins
-  // weigh 0 (a contiguous, vectorisable inner loop).
-  std::vector<float> m2(static_cast<std::size_t>(2 * n)), w(static_cast<std::size_t>(n)),
-      lv(static_cast<std::size_t>(n));
-  std::vector<double> sads(static_cast<std::size_t>(n), 0.0);
+  // Model values repeated twice so that bin i + shift needs no modulo. The loop over shifts is
+  // innermost: contiguous and free of a cross-lane reduction, so the compiler vectorises it.
+  std::vector<float> m2(static_cast<std::size_t>(2 * n)), sads(static_cast<std::size_t>(n), 0.0f);
   for (int l = 0; l < kLayers; ++l) {
-    bool any = false;
+    for (int i = 0; i < n; ++i)
+      m2[static_cast<std::size_t>(i)] = m2[static_cast<std::size_t>(i + n)] = model.at(l, i);
     for (int i = 0; i < n; ++i) {
       const std::size_t k = static_cast<std::size_t>(l * n + i);
-      w[static_cast<std::size_t>(i)] = local.observed[k] ? 1.0f : 0.0f;
-      lv[static_cast<std::size_t>(i)] = local.value[k];
-      any = any || local.observed[k];
-      m2[static_cast<std::size_t>(i)] = m2[static_cast<std::size_t>(i + n)] = model.at(l, i);
-    }
-    if (!any) continue;
-    for (int s = 0; s < n; ++s) {
-      const float* m = &m2[static_cast<std::size_t>(s)];
-      float acc = 0;
-      for (int i = 0; i < n; ++i)
-        acc += w[static_cast<std::size_t>(i)] * std::abs(m[i] - lv[static_cast<std::size_t>(i)]);
-      sads[static_cast<std::size_t>(s)] += acc;
+      if (!local.observed[k]) continue;
+      const float lv = local.value[k];
+      const float* m = &m2[static_cast<std::size_t>(i)];
+      float* out = sads.data();
+      for (int s = 0; s < n; ++s) out[s] += std::abs(m[s] - lv);
     }
   }
   best.sad = std::numeric_limits<double>::infinity();

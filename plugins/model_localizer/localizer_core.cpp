@@ -45,6 +45,8 @@ std::vector<LocalPoint> LocalMapBuilder::points() const {
 ModelLocalizerCore::ModelLocalizerCore(Model model, LocalizerOptions options)
     : model_(std::move(model)), options_(std::move(options)) {
   if (model_.candidates.empty()) throw std::invalid_argument("the model has no candidate point");
+  for (ModelSegment& s : model_.segments)
+    s.texture = reduceTexture(s.texture, options_.texture.workingSize);
   dists_.reserve(model_.candidates.size());
   for (const Candidate& c : model_.candidates)
     dists_.push_back(modelDistribution(model_.segments, c.x, c.y, options_.geometry));

@@ -66,6 +66,8 @@ ParamSchema ModelLocalizer::schema() {
   s.integer("texture_pixel_stride", 1)
       .range(1, 16)
       .describe("texture SAD on every n-th column and row of the panorama");
+  s.choice("texture_working_size", "64", {"16", "32", "64", "128", "256"})
+      .describe("textures are box-filtered to this side (texels) before matching");
   s.real("texture_min_mapped_fraction", 0.02)
       .range(0, 1)
       .describe("candidates mapping less of the panorama get no texture score");
@@ -119,6 +121,7 @@ void ModelLocalizer::configure(const Params& p) {
   o.texture.maxDistance = p.getReal("texture_max_distance");
   o.texture.pixelStride = static_cast<int>(p.getInt("texture_pixel_stride"));
   o.texture.minMappedFraction = p.getReal("texture_min_mapped_fraction");
+  o.texture.workingSize = std::stoi(p.getString("texture_working_size"));
   correctDistance_ = p.getReal("correct_distance");
   try {
     rows_ = parseTableRows(p.getString("table_rows"));

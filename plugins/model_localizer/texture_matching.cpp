@@ -28,6 +28,42 @@ std::vector<const ModelSegment*> nearSegments(const std::vector<ModelSegment>& s
   return out;
 }
 
+/// Lowest z_min and highest z_max of the segments.
+std::pair<double, double> heightBand(const std::vector<const ModelSegment*>& segs) {
+  double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+  for (const ModelSegment* s : segs) {
+    lo = std::min(lo, s->zMin);
+    hi = std::max(hi, s->zMax);
+  }
+  return {lo, hi};
+}
+
+/// Per panorama column, the segments whose azimuth span (seen from (x, y) with heading yaw)
+/// covers it, so that a column's ray is only intersected with what can lie in it.
+std::vector<std::vector<const ModelSegment*>> columnBuckets(
+    const std::vector<const ModelSegment*>& segs, const CylindricalPanorama& camera, double x,
+    double y, double yaw) {
+  const int w = camera.width;
+  std::vector<std::vector<const ModelSegment*>> buckets(static_cast<std::size_t>(w));
+  for (const ModelSegment* s : segs) {
+    // Robot-frame azimuths of the end points; the span is the shorter arc between them.
+    const double a0 = std::atan2(s->ay - y, s->ax - x) - yaw;
+    const double a1 = std::atan2(s->by - y, s->bx - x) - yaw;
+    double span = std::remainder(a1 - a0, 2 * M_PI);
+    // Column of an azimuth decreases with the azimuth (camera_models.h): u(a0) .. u(a0 + span).
+    const double c0 = camera.column(a0), c1 = camera.column(a0 + span);
+    double lo = std::min(c0, c1), hi = std::max(c0, c1);
+    if (hi - lo > 0.5 * w) {  // wrapped across the seam u = 0 / W
+      std::swap(lo, hi);
+      hi += w;
+    }
+    for (int u = static_cast<int>(std::floor(lo)) - 1; u <= static_cast<int>(std::ceil(hi)) + 1;
+         ++u)
+      buckets[static_cast<std::size_t>(((u % w) + w) % w)].push_back(s);
+  }
+  return buckets;
+}
+
 /// Hits of the horizontal ray (x, y) + r (dx, dy) with the segments, nearest first.
 void castColumn(const std::vector<const ModelSegment*>& segs, double x, double y, double dx,
                 double dy, std::vector<ColumnHit>& hits) {
@@ -48,9 +84,12 @@ void castColumn(const std::vector<const ModelSegment*>& segs, double x, double y
 
 /// The nearest quad seen at elevation tangent `tanEl` along the column, or nullptr.
 const ColumnHit* surfaceAt(const std::vector<ColumnHit>& hits, double cameraHeight, double tanEl,
-                           double& z) {
+                           double bandMin, double bandMax, double& z) {
   for (const ColumnHit& h : hits) {
     const double zz = cameraHeight + h.rho * tanEl;
+    // z moves away from the camera height with rho: once outside every segment's band along
+    // this direction, no farther hit can contain it.
+    if ((tanEl < 0 && zz < bandMin) || (tanEl > 0 && zz > bandMax)) return nullptr;
     if (zz >= h.seg->zMin && zz <= h.seg->zMax) {
       z = zz;
       return &h;
@@ -61,15 +100,32 @@ const ColumnHit* surfaceAt(const std::vector<ColumnHit>& hits, double cameraHeig
 
 const std::uint8_t* texel(const ColumnHit& h, double z) {
   const ModelSegment& s = *h.seg;
-  const int col =
-      std::clamp(static_cast<int>(std::lround(h.s * (kTextureSize - 1))), 0, kTextureSize - 1);
-  const int row = std::clamp(
-      static_cast<int>(std::lround((s.zMax - z) / (s.zMax - s.zMin) * (kTextureSize - 1))), 0,
-      kTextureSize - 1);
+  const int w = s.texture.width, ht = s.texture.height;
+  const int col = std::clamp(static_cast<int>(h.s * (w - 1) + 0.5), 0, w - 1);
+  const int row =
+      std::clamp(static_cast<int>((s.zMax - z) / (s.zMax - s.zMin) * (ht - 1) + 0.5), 0, ht - 1);
   return s.texture.at(col, row);
 }
 
 }  // namespace
+
+RgbImage reduceTexture(const RgbImage& t, int size) {
+  if (t.empty() || size <= 0 || size >= t.width || t.width % size != 0 || t.height % size != 0)
+    return t;
+  const int fx = t.width / size, fy = t.height / size;
+  RgbImage out;
+  out.width = out.height = size;
+  out.rgb.resize(3 * static_cast<std::size_t>(size) * static_cast<std::size_t>(size));
+  for (int r = 0; r < size; ++r)
+    for (int c = 0; c < size; ++c)
+      for (int k = 0; k < 3; ++k) {
+        int sum = 0;
+        for (int y = 0; y < fy; ++y)
+          for (int x = 0; x < fx; ++x) sum += t.at(c * fx + x, r * fy + y)[k];
+        out.at(c, r)[k] = static_cast<std::uint8_t>((sum + fx * fy / 2) / (fx * fy));
+      }
+  return out;
+}
 
 TextureMatch matchTexture(const std::vector<ModelSegment>& segments, const RgbImage& image,
                           const CylindricalPanorama& camera, double cameraHeight, double x,
@@ -77,19 +133,21 @@ TextureMatch matchTexture(const std::vector<ModelSegment>& segments, const RgbIm
   TextureMatch m;
   m.sad = std::numeric_limits<double>::infinity();
   if (image.width != camera.width || image.height != camera.height) return m;
-  const auto segs = nearSegments(segments, x, y, o.maxDistance);
+  const auto near = nearSegments(segments, x, y, o.maxDistance);
+  const auto band = heightBand(near);
+  const auto buckets = columnBuckets(near, camera, x, y, yaw);
   const int stride = std::max(1, o.pixelStride);
   const double f = camera.focal(), cy = camera.cy();
   std::vector<ColumnHit> hits;
   std::uint64_t sum = 0;
   for (int u = 0; u < camera.width; u += stride) {
     const double az = camera.azimuth(u) + yaw;
-    castColumn(segs, x, y, std::cos(az), std::sin(az), hits);
+    castColumn(buckets[static_cast<std::size_t>(u)], x, y, std::cos(az), std::sin(az), hits);
     for (int v = 0; v < camera.height; v += stride) {
       ++m.compared;
       if (hits.empty()) continue;
       double z = 0;
-      const ColumnHit* h = surfaceAt(hits, cameraHeight, (cy - v) / f, z);
+      const ColumnHit* h = surfaceAt(hits, cameraHeight, (cy - v) / f, band.first, band.second, z);
       if (!h || h->seg->texture.empty()) continue;
       const std::uint8_t* t = texel(*h, z);
       const std::uint8_t* p = image.at(u, v);
@@ -114,14 +172,17 @@ RgbImage renderModelView(const std::vector<ModelSegment>& segments,
   out.height = camera.height;
   out.rgb.assign(3 * static_cast<std::size_t>(out.width) * static_cast<std::size_t>(out.height), 0);
   if (mask) *mask = out;
-  const auto segs = nearSegments(segments, x, y, maxDistance);
+  const auto near = nearSegments(segments, x, y, maxDistance);
+  const auto band = heightBand(near);
+  const auto buckets = columnBuckets(near, camera, x, y, yaw);
   std::vector<ColumnHit> hits;
   for (int u = 0; u < camera.width; ++u) {
     const double az = camera.azimuth(u) + yaw;
-    castColumn(segs, x, y, std::cos(az), std::sin(az), hits);
+    castColumn(buckets[static_cast<std::size_t>(u)], x, y, std::cos(az), std::sin(az), hits);
     for (int v = 0; v < camera.height; ++v) {
       double z = 0;
-      const ColumnHit* h = surfaceAt(hits, cameraHeight, (camera.cy() - v) / camera.focal(), z);
+      const ColumnHit* h = surfaceAt(hits, cameraHeight, (camera.cy() - v) / camera.focal(),
+                                     band.first, band.second, z);
       if (!h || h->seg->texture.empty()) continue;
       std::copy_n(texel(*h, z), 3, out.at(u, v));
       if (mask) std::fill_n(mask->at(u, v), 3, std::uint8_t{255});

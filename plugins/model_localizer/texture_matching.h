@@ -20,6 +20,7 @@ struct TextureOptions {
   /// A candidate whose mapped region covers less than this fraction of the compared pixels
   /// gets no texture score (+inf): too little of the model is in view to judge it.
   double minMappedFraction = 0.02;
+  int workingSize = 64;  ///< textures are box-filtered to this side for matching (reduceTexture)
 };
 
 struct TextureMatch {
@@ -34,12 +35,18 @@ struct TextureMatch {
 /// For every compared pixel the ray of the cylindrical panorama (camera_models.h) is cast into
 /// the segments (vertical quads); the nearest quad hit is the surface seen there; when it has a
 /// texture the pixel belongs to the mapped region and adds |image - texture| (texture column
-/// = 255 * position along a -> b, row = 255 * (z_max - z) / (z_max - z_min), nearest texel).
+/// = (width - 1) * position along a -> b, row = (height - 1) * (z_max - z) / (z_max - z_min),
+/// nearest texel; any texture size).
 /// The score is the mean over the mapped region (the SAD normalised by its area, so that
 /// candidates seeing regions of different sizes compare fairly).
 TextureMatch matchTexture(const std::vector<ModelSegment>& segments, const RgbImage& image,
                           const CylindricalPanorama& camera, double cameraHeight, double x,
                           double y, double yaw, const TextureOptions& options);
+
+/// A square texture box-filtered down to size x size (size must divide the side; the texture
+/// is returned unchanged otherwise). Panorama pixels cover a few centimetres of a segment, so a
+/// smaller working copy loses nothing and keeps the textures in cache.
+RgbImage reduceTexture(const RgbImage& texture, int size);
 
 /// The same projection, writing the model's textures into an image of the panorama's size
 /// (black where nothing is mapped) and, when `mask` is given, 255 in the mapped region.
