@@ -36,7 +36,7 @@ const sim::Scene& office() {
 struct Figures {
   long pixels = 0, truthPixels = 0, visible = 0, matchedVisible = 0, matched = 0,
        matchedWithTruth = 0, matchedNoTruth = 0;
-  long within3Sigma = 0;
+  long within3Sigma = 0, within1Sigma = 0;
   std::vector<double> absError, relError;
 
   double quantile(std::vector<double> v, double q) const {
@@ -74,6 +74,7 @@ void score(const TriangulatedImage& tri, const sim::Panorama& truth,
       f.absError.push_back(e);
       f.relError.push_back(e / rt);
       f.within3Sigma += e <= 3.0 * tri.sigmaRange[i];
+      f.within1Sigma += e <= tri.sigmaRange[i];
     }
 }
 
@@ -107,6 +108,8 @@ TEST(OmniStereoOffice, RangesAgainstGroundTruth) {
   const double medRel = f.quantile(f.relError, 0.5), p90Rel = f.quantile(f.relError, 0.9);
   const double calib = static_cast<double>(f.within3Sigma) / f.matchedWithTruth;
   const double visibleFrac = static_cast<double>(f.matchedVisible) / f.visible;
+  const double calib1 = static_cast<double>(f.within1Sigma) / f.matchedWithTruth;
+  std::printf("office: within 1 sigma %.3f (0.683 for a Gaussian)\n", calib1);
   std::printf(
       "office: %ld pixels, %.3f with truth, %.3f seen by both cameras; matched %.3f of all, "
       "%.3f of those seen by both; matched without truth %ld\n"
@@ -123,6 +126,7 @@ TEST(OmniStereoOffice, RangesAgainstGroundTruth) {
   EXPECT_LT(p90Abs, 0.38);
   EXPECT_LT(p90Rel, 0.09);
   EXPECT_GT(calib, 0.95);
+  EXPECT_GT(calib1, 0.75);  // 0.830 measured: sigma_disparity 0.5 is wide for the core
   EXPECT_EQ(f.matchedNoTruth, 0);
 }
 
