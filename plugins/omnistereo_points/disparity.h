@@ -27,16 +27,18 @@ enum class SgbmMode { Sgbm, Hh, Sgbm3Way, Hh4 };
 /// Every knob of the matchers (OpenCV's names), the consistency checks and the validity limits.
 struct MatcherParams {
   MatcherKind kind = MatcherKind::Sgbm;
-  int minDisparity = 0;         ///< rows; smallest disparity searched
-  int numDisparities = 80;      ///< rows; indoor paper Sec. II-A: "80 in disparity range"
-  int blockSize = 5;            ///< pixels, odd; SGBM: >= 1, BM: >= 5
-  int p1 = 0;                   ///< SGBM smoothness penalty (+-1 px); 0: 8 * blockSize^2
-  int p2 = 0;                   ///< SGBM smoothness penalty (larger jumps); 0: 32 * blockSize^2
-  int disp12MaxDiff = 1;        ///< OpenCV's internal left-right check (px); < 0 disables
-  int preFilterCap = 63;        ///< clip of the prefiltered image (both matchers)
-  int uniquenessRatio = 10;     ///< percent the best cost must beat the second best by
-  int speckleWindowSize = 100;  ///< largest speckle (px) removed as noise; 0 disables
-  int speckleRange = 2;         ///< disparity variation inside one speckle (px)
+  int minDisparity = 0;     ///< rows; smallest disparity searched
+  int numDisparities = 80;  ///< rows; indoor paper Sec. II-A: "80 in disparity range"
+  int blockSize = 5;        ///< pixels, odd; SGBM: >= 1, BM: >= 5
+  int p1 = 0;               ///< SGBM smoothness penalty (+-1 px); 0: 8 * blockSize^2
+  int p2 = 0;               ///< SGBM smoothness penalty (larger jumps); 0: 32 * blockSize^2
+  /// OpenCV's internal left-right check (rows). StereoSGBM (OpenCV 4.6) treats values < 1 as 1,
+  /// so it cannot be switched off there; StereoBM: < 0 disables it.
+  int disp12MaxDiff = 1;
+  int preFilterCap = 63;               ///< clip of the prefiltered image (both matchers)
+  int uniquenessRatio = 10;            ///< percent the best cost must beat the second best by
+  int speckleWindowSize = 100;         ///< largest speckle (px) removed as noise; 0 disables
+  int speckleRange = 2;                ///< disparity variation inside one speckle (px)
   SgbmMode mode = SgbmMode::Sgbm3Way;  // measured faster and more accurate than MODE_SGBM (bench)
   int bmTextureThreshold = 10;         ///< BM: minimum texture in the block
   int bmPreFilterSize = 9;             ///< BM: normalisation window (odd, 5..255)

@@ -67,7 +67,9 @@ ParamSchema OmniStereoPointsSensor::schema() {
       .describe("SGBM penalty of larger disparity changes (> p1); 0: 32 * block_size^2");
   s.integer("disp12_max_diff", 1)
       .range(-1, 1000)
-      .describe("OpenCV's internal left-right check: largest difference (rows); -1: off");
+      .describe(
+          "OpenCV's internal left-right check: largest difference (rows); StereoSGBM treats "
+          "values < 1 as 1 (always on), StereoBM: -1 off");
   s.integer("prefilter_cap", 63)
       .range(1, 255)
       .describe("Clip of the prefiltered image (OpenCV preFilterCap; StereoBM: 1..63)");
