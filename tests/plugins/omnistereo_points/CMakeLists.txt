@@ -20,12 +20,13 @@ endif()
 
 # Through the `strata` command with the simulator's source plugin (both plugin libraries loaded
 # by the host).
-if(TARGET strata AND TARGET strata_sim_world)
+if(TARGET strata AND TARGET strata_sim_world AND TARGET strata_rawlog_writer)
   strata_add_test(test_omnistereo_points_pipeline
     SOURCES test_pipeline.cpp
+    LIBRARIES strata_omnistereo_points_core strata::framework
     LABELS integration)
   target_compile_definitions(test_omnistereo_points_pipeline PRIVATE
     STRATA_WORLDS_DIR="${PROJECT_SOURCE_DIR}/datasets/worlds")
   add_dependencies(test_omnistereo_points_pipeline strata strata_omnistereo_points
-                   strata_sim_world)
+                   strata_sim_world strata_rawlog_writer)
 endif()

@@ -1,6 +1,16 @@
 // omnistereo_points through the `strata` command: sim_omnistereo on the office ->
 // omnistereo_points (the plugin library loaded by the host), figures in run.json, the disparity
 // pictures written in save(); a bad parameter is a config error (exit 2) naming the key.
+#include "range_scan_output.h"
+
+#include <strata/camera_models.h>
+
+#include <mrpt/io/CFileGZInputStream.h>
+#include <mrpt/obs/CObservation3DRangeScan.h>
+#include <mrpt/obs/CRawlog.h>
+#include <mrpt/obs/CSensoryFrame.h>
+#include <mrpt/serialization/CArchive.h>
+
 #include <gtest/gtest.h>
 
 #include <sys/wait.h>
@@ -43,13 +53,15 @@ struct RunOutcome {
   fs::path dir;
 };
 
-RunOutcome runPipeline(const std::string& name, const std::string& extra) {
+RunOutcome runPipeline(const std::string& name, const std::string& extra,
+                       const std::string& mappers = "") {
   const fs::path dir =
       fs::temp_directory_path() / ("strata-omni-" + name + "-" + std::to_string(::getpid()));
   fs::remove_all(dir);
   fs::create_directories(dir);
   const fs::path config = dir / "omni.ini";
-  std::ofstream(config) << "[pipeline]\nsources = sim\nsensors = stereo\n\n"
+  std::ofstream(config) << "[pipeline]\nsources = sim\nsensors = stereo\n"
+                        << mappers << "\n"
                         << "[sim]\nplugin = sim_omnistereo\nworld = " << STRATA_WORLDS_DIR
                         << "/office.world\nfirst_position = 20\nlast_position = 22\n\n"
                         << "[stereo]\nplugin = omnistereo_points\ninput_label = OMNISTEREO\n"
@@ -78,6 +90,49 @@ TEST(OmniStereoPipeline, SimulatedOfficeThroughTheHost) {
   EXPECT_LT(sigma, 0.2);
   EXPECT_TRUE(fs::exists(r.dir / "run" / "stereo" / "frame_000001_disparity.png"));
   EXPECT_FALSE(fs::exists(r.dir / "run" / "stereo" / "frame_000000_disparity.png"));
+  fs::remove_all(r.dir);
+}
+
+// The output written to a rawlog by rawlog_writer and read back as the voxel mapper would.
+TEST(OmniStereoPipeline, RangeScanSurvivesARawlog) {
+  const RunOutcome r = runPipeline(
+      "rawlog", "", "mappers = log\n\n[log]\nplugin = rawlog_writer\nlabels = OMNI_POINTS\n");
+  ASSERT_EQ(r.exitCode, 0) << r.log;
+  mrpt::io::CFileGZInputStream in((r.dir / "run" / "log" / "frames.rawlog").string());
+  auto ar = mrpt::serialization::archiveFrom(in);
+  std::size_t scans = 0;
+  mrpt::obs::CActionCollection::Ptr acts;
+  mrpt::obs::CSensoryFrame::Ptr sf;
+  mrpt::obs::CObservation::Ptr obs;
+  std::size_t entry = 0;
+  while (mrpt::obs::CRawlog::getActionObservationPairOrObservation(ar, acts, sf, obs, entry)) {
+    std::vector<mrpt::obs::CObservation::Ptr> all;
+    if (sf)
+      for (const auto& o : *sf) all.push_back(o);
+    if (obs) all.push_back(obs);
+    for (const auto& o : all) {
+      auto scan = std::dynamic_pointer_cast<mrpt::obs::CObservation3DRangeScan>(o);
+      if (!scan) continue;
+      ++scans;
+      EXPECT_EQ(scan->sensorLabel, "OMNI_POINTS");
+      const auto cam =
+          strata::decodePanorama(scan->cameraParams, strata::kCylindricalRangeImageName);
+      ASSERT_TRUE(cam);
+      ASSERT_EQ(scan->rangeImage.rows(), cam->height);
+      EXPECT_EQ(strata::omnistereo_points::restoreLayerShapes(*scan), 2u);
+      const auto& sr = scan->rangeImageOtherLayers.at("sigma_range");
+      ASSERT_EQ(sr.rows(), cam->height);
+      std::size_t points = 0;
+      for (int v = 0; v < cam->height; ++v)
+        for (int u = 0; u < cam->width; ++u) {
+          ASSERT_EQ(scan->rangeImage(v, u) == 0, sr(v, u) == 0) << u << " " << v;
+          points += scan->rangeImage(v, u) != 0;
+        }
+      EXPECT_EQ(scan->points3D_x.size(), points);
+      EXPECT_EQ(scan->points3D_idxs_y.size(), points);
+    }
+  }
+  EXPECT_EQ(scans, 3u);
   fs::remove_all(r.dir);
 }
 
