@@ -91,6 +91,24 @@ std::size_t ModelLocalizerCore::choose(const std::vector<CandidateResult>& resul
   return g[bestByTexture(g, kept)].candidate;
 }
 
+double ModelLocalizerCore::refineYaw(std::size_t candidate, double yaw, const FrameImage& image,
+                                     int bins) const {
+  if (!image.image || image.image->empty() || bins <= 0) return yaw;
+  const Candidate& c = model_.candidates.at(candidate);
+  const double step = options_.geometry.binWidth() / 2;  // half-bin steps
+  double best = yaw, bestSad = std::numeric_limits<double>::infinity();
+  for (int k = -2 * bins; k <= 2 * bins; ++k) {
+    const double y = yaw + k * step;
+    const TextureMatch m = matchTexture(model_.segments, *image.image, image.camera,
+                                        image.cameraHeight, c.x, c.y, y, options_.texture);
+    if (m.sad < bestSad) {
+      bestSad = m.sad;
+      best = y;
+    }
+  }
+  return best;
+}
+
 std::vector<CandidateScore> toScores(std::size_t frame, const Pose2& truth, const Model& model,
                                      const std::vector<CandidateResult>& results) {
   std::vector<CandidateScore> out;

@@ -92,6 +92,11 @@ class ModelLocalizerCore {
   /// (candidates, kept) configuration: the best texture among the best `kept` by geometry.
   std::size_t choose(const std::vector<CandidateResult>& results, const TableRowSpec& row) const;
 
+  /// The orientation of candidate `candidate` refined by the texture SAD over yaw +- `bins`
+  /// angular bins around `yaw` (the geometry's orientation has the bin width as step and is
+  /// found at the candidate point, not at the test position). Returns `yaw` without an image.
+  double refineYaw(std::size_t candidate, double yaw, const FrameImage& image, int bins) const;
+
  private:
   Model model_;
   LocalizerOptions options_;

@@ -71,6 +71,11 @@ ParamSchema ModelLocalizer::schema() {
   s.real("texture_min_mapped_fraction", 0.02)
       .range(0, 1)
       .describe("candidates mapping less of the panorama get no texture score");
+  s.integer("yaw_refine_bins", 3)
+      .range(0, 90)
+      .describe(
+          "the chosen candidate's orientation is refined by texture SAD over +- this many angular "
+          "bins, in half-bin steps (0: the geometry's orientation)");
   s.real("correct_distance", 1.5)
       .unitIs("m")
       .min(0)
@@ -159,6 +164,7 @@ void ModelLocalizer::configure(const Params& p) {
   pointsLabel_ = p.getString("points_label");
   imageLabel_ = p.getString("image_label");
   pointStride_ = static_cast<int>(p.getInt("point_stride"));
+  yawRefineBins_ = static_cast<int>(p.getInt("yaw_refine_bins"));
   localMap_ = LocalMapBuilder(static_cast<std::size_t>(p.getInt("local_frames")));
   core_ = std::make_unique<ModelLocalizerCore>(std::move(model), std::move(o));
 }
@@ -230,7 +236,9 @@ void ModelLocalizer::process(Frame& frame) {
   const auto results = core_->scoreFrame(local, fi);
   const std::size_t chosen = core_->choose(results, own_);
   const Candidate& c = core_->model().candidates[chosen];
-  const double yaw = results[chosen].geometry.yaw;
+  const double yaw =
+      useTexture_ ? core_->refineYaw(chosen, results[chosen].geometry.yaw, fi, yawRefineBins_)
+                  : results[chosen].geometry.yaw;
   frame.pose = mrpt::poses::CPose3D(c.x, c.y, 0, yaw, 0, 0);
 
   FrameResult fr;
@@ -245,6 +253,7 @@ void ModelLocalizer::process(Frame& frame) {
     const Pose2 truth{frame.groundTruth->x(), frame.groundTruth->y(), frame.groundTruth->yaw()};
     fr.hasTruth = true;
     fr.error = std::hypot(c.x - truth.x, c.y - truth.y);
+    fr.yawError = std::abs(std::remainder(yaw - truth.yaw, 2 * M_PI));
     const auto s = toScores(frame.index, truth, core_->model(), results);
     scores_.insert(scores_.end(), s.begin(), s.end());
   }
@@ -270,11 +279,12 @@ void ModelLocalizer::save() {
   writeTextFile(joinPath(dir, "table1.md"), table1Markdown(rows, correctDistance_));
   writeTextFile(joinPath(dir, "table1.csv"), table1Csv(rows));
   std::ostringstream o;
-  o << "frame,candidate,x,y,yaw_deg,has_truth,error_m,local_points,observed_bins\n"
+  o << "frame,candidate,x,y,yaw_deg,has_truth,error_m,yaw_error_deg,local_points,observed_bins\n"
     << std::setprecision(8);
   for (const FrameResult& r : results_)
     o << r.frame << ',' << r.chosen << ',' << r.x << ',' << r.y << ',' << r.yaw * 180 / M_PI << ','
-      << (r.hasTruth ? 1 : 0) << ',' << (r.hasTruth ? r.error : 0.0) << ',' << r.localPoints << ','
+      << (r.hasTruth ? 1 : 0) << ',' << (r.hasTruth ? r.error : 0.0) << ','
+      << (r.hasTruth ? r.yawError * 180 / M_PI : 0.0) << ',' << r.localPoints << ','
       << r.observedBins << "\n";
   writeTextFile(joinPath(dir, "localization.csv"), o.str());
 }
@@ -294,11 +304,18 @@ Report ModelLocalizer::report() const {
   r.numbers["time_per_frame_ms"] =
       results_.empty() ? 0.0 : 1e3 * secondsTotal_ / static_cast<double>(results_.size());
   std::size_t withTruth = 0, correct = 0;
+  double errorSum = 0, yawErrorSum = 0;
   for (const FrameResult& f : results_)
     if (f.hasTruth) {
       ++withTruth;
       if (f.error <= correctDistance_) ++correct;
+      errorSum += f.error;
+      yawErrorSum += f.yawError;
     }
+  if (withTruth) {
+    r.numbers["position_error_mean_m"] = errorSum / withTruth;
+    r.numbers["yaw_error_mean_deg"] = yawErrorSum / withTruth * 180 / M_PI;
+  }
   r.numbers["frames_with_truth"] = static_cast<double>(withTruth);
   r.numbers["success_rate_pct"] = withTruth ? 100.0 * correct / withTruth : 0.0;
   for (const TableRow& t : table()) {

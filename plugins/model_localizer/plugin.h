@@ -37,7 +37,7 @@ class ModelLocalizer : public Localizer {
     std::size_t frame = 0, chosen = 0;
     double x = 0, y = 0, yaw = 0;
     bool hasTruth = false;
-    double error = 0;
+    double error = 0, yawError = 0;  ///< m, rad
     std::size_t localPoints = 0, observedBins = 0;
   };
 
@@ -49,6 +49,7 @@ class ModelLocalizer : public Localizer {
   std::string scanLabel_, pointsLabel_, imageLabel_;
   bool useLrf_ = true, useStereo_ = true, useTexture_ = true;
   int pointStride_ = 1;
+  int yawRefineBins_ = 3;
   std::vector<CandidateScore> scores_;
   std::vector<FrameResult> results_;
   std::size_t framesWithoutScan_ = 0, framesWithoutPoints_ = 0, framesWithoutImage_ = 0,

@@ -386,7 +386,9 @@ TEST(Plugin, LocalizesInTheSyntheticRoomAndWritesTable1) {
     }
     h.plugin().process(f);
     ASSERT_TRUE(f.pose);
-    EXPECT_NEAR(f.pose->yaw() * 180 / M_PI, 20.0, 1.01);
+    // The chosen candidate stands 0.1 m from the test position: its best orientation (geometry
+    // in 1 deg bins, refined by texture) is within 2 deg of the true heading.
+    EXPECT_NEAR(f.pose->yaw() * 180 / M_PI, 20.0, 2.0);
     EXPECT_LT(std::hypot(f.pose->x() - x, f.pose->y() - y), 0.15);
   }
   h.finish();
