@@ -1,5 +1,6 @@
 #include "plugin.h"
 
+#include "grid_plan_params.h"
 #include "render.h"
 
 #include <strata/errors.h>
@@ -14,36 +15,8 @@ namespace strata::grid_astar {
 
 ParamSchema GridAStarPlanner::schema() {
   ParamSchema s;
-  s.required("map", ParamType::String)
-      .describe("Grid product to plan on (COccupancyGridMap2D), e.g. grid.grid");
-  s.required("start", ParamType::Pose2D)
-      .unitIs("m, m, deg")
-      .describe("Start pose in the map frame (heading unused)");
-  s.required("goal", ParamType::Pose2D)
-      .unitIs("m, m, deg")
-      .describe("Goal pose in the map frame (heading unused)");
-  s.real("robot_radius", 0.3)
-      .unitIs("m")
-      .range(0, 100)
-      .describe("Safe zone: cells whose centre is this close to an obstacle cell are lethal");
-  s.real("avoid_zone", 0.3)
-      .unitIs("m")
-      .range(0, 100)
-      .describe("Width of the avoid band beyond the safe zone (traversable at extra cost)");
-  s.real("avoid_cost", 2.0)
-      .min(0)
-      .describe("Extra cost per metre in the avoid band: its cells cost 1 + avoid_cost");
-  s.real("occupied_threshold", 0.65)
-      .range(0, 1)
-      .describe("Cells with p(occupied) above this are obstacles");
-  s.real("free_threshold", 0.4)
-      .range(0, 1)
-      .describe("Cells with p(occupied) below this are drivable; in between: unknown");
-  s.choice("unknown", "avoid", {"lethal", "avoid", "free"})
-      .describe("Unknown cells: lethal (and inflated), avoid (extra cost) or free");
-  s.real("unknown_cost", 1.0)
-      .min(0)
-      .describe("With unknown = avoid: extra cost per metre on unknown cells");
+  declareGridRequestParams(s);
+  declareCostGridParams(s);
   s.real("time_budget", 1.0).unitIs("s").range(1e-4, 3600).describe("A* time budget");
   s.choice("smoothing", "catmull_rom", {"catmull_rom", "none"})
       .describe("Centripetal Catmull-Rom spline through the cell centres, or the raw cell path");
@@ -60,33 +33,11 @@ ParamSchema GridAStarPlanner::schema() {
 }
 
 void GridAStarPlanner::configure(const Params& params) {
-  mapName_ = params.getString("map");
-  if (mapName_.empty())
-    throw ConfigError(context().configFile, params.instance(), "map",
-                      "name the grid product to plan on, e.g. map = grid.grid");
-  start_ = params.getPose2D("start").asTPose();
-  goal_ = params.getPose2D("goal").asTPose();
-  cost_.robotRadius = params.getReal("robot_radius");
-  cost_.avoidWidth = params.getReal("avoid_zone");
-  cost_.avoidCost = params.getReal("avoid_cost");
-  cost_.occupiedThreshold = params.getReal("occupied_threshold");
-  cost_.freeThreshold = params.getReal("free_threshold");
-  const std::string unknown = params.getString("unknown");
-  cost_.unknown = unknown == "lethal" ? UnknownPolicy::Lethal
-                  : unknown == "free" ? UnknownPolicy::Free
-                                      : UnknownPolicy::Avoid;
-  cost_.unknownCost = params.getReal("unknown_cost");
-  if (!(cost_.occupiedThreshold > 0 && cost_.occupiedThreshold < 1))
-    throw ConfigError(context().configFile, params.instance(), "occupied_threshold",
-                      "must be strictly between 0 and 1");
-  if (!(cost_.freeThreshold > 0 && cost_.freeThreshold < 1))
-    throw ConfigError(context().configFile, params.instance(), "free_threshold",
-                      "must be strictly between 0 and 1");
-  if (cost_.freeThreshold > cost_.occupiedThreshold)
-    throw ConfigError(context().configFile, params.instance(), "free_threshold",
-                      "free_threshold (" + params.values().at("free_threshold") +
-                          ") must not exceed occupied_threshold (" +
-                          params.values().at("occupied_threshold") + ")");
+  const GridPlanSettings g = readGridPlanParams(params, context().configFile);
+  mapName_ = g.map;
+  start_ = g.start;
+  goal_ = g.goal;
+  cost_ = g.cost;
   timeBudget_ = params.getReal("time_budget");
   smoothing_.enabled = params.getString("smoothing") == "catmull_rom";
   smoothing_.spacing = params.getReal("spline_spacing");
@@ -105,26 +56,6 @@ PlanRequest GridAStarPlanner::configuredRequest() const {
   r.timeBudget = timeBudget_;
   return r;
 }
-
-namespace {
-PlanStatus toPlanStatus(GridPlanStatus s) {
-  switch (s) {
-    case GridPlanStatus::Found:
-      return PlanStatus::Found;
-    case GridPlanStatus::NoPath:
-      return PlanStatus::NoPath;
-    case GridPlanStatus::Timeout:
-      return PlanStatus::Timeout;
-    case GridPlanStatus::InvalidStart:
-      return PlanStatus::InvalidStart;
-    case GridPlanStatus::InvalidGoal:
-      return PlanStatus::InvalidGoal;
-    case GridPlanStatus::OutsideMap:
-      return PlanStatus::OutsideMap;
-  }
-  return PlanStatus::NoPath;
-}
-}  // namespace
 
 PlanResult GridAStarPlanner::plan(const PlanRequest& request) {
   using Clock = std::chrono::steady_clock;

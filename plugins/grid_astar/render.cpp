@@ -69,7 +69,8 @@ std::string formatMetres(double m) {
 }  // namespace
 
 mrpt::img::CImage renderPlan(const CostGrid& grid, const GridPlan* plan, const Point& start,
-                             const Point& goal, int cellPixels, const std::string& caption) {
+                             const Point& goal, int cellPixels, const std::string& caption,
+                             const PlanLegend& legend) {
   const int w = grid.width(), h = grid.height();
   // Keep the picture below 16k pixels a side whatever the grid.
   int k = std::max(1, cellPixels);
@@ -116,7 +117,7 @@ mrpt::img::CImage renderPlan(const CostGrid& grid, const GridPlan* plan, const P
   img.selectTextFont("6x13");
   struct Entry {
     TColor colour;
-    const char* label;
+    std::string label;
     bool line;
   };
   std::vector<Entry> entries = {{kObstacle, "obstacle", false},
@@ -128,8 +129,8 @@ mrpt::img::CImage renderPlan(const CostGrid& grid, const GridPlan* plan, const P
   else
     entries.push_back({kUnknown, "unknown (traversable)", false});
   if (plan) {
-    entries.push_back({kPath, "path (spline)", true});
-    entries.push_back({kRawPath, "A* cells", true});
+    entries.push_back({kPath, legend.path, true});
+    entries.push_back({kRawPath, legend.rawPath, true});
     entries.push_back({kStart, "start", false});
     entries.push_back({kGoal, "goal", false});
   }

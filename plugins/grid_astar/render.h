@@ -16,8 +16,14 @@ namespace strata::grid_astar {
 /// is given, its raw cell path (light blue) and smoothed path (blue), start and goal (all three
 /// left out without a plan); a legend
 /// panel under the map names the colours and carries a scale bar, the resolution and `caption`.
+/// Legend names of the two path lines (other planners draw their own states and paths).
+struct PlanLegend {
+  std::string rawPath = "A* cells";
+  std::string path = "path (spline)";
+};
 mrpt::img::CImage renderPlan(const CostGrid& grid, const GridPlan* plan, const Point& start,
-                             const Point& goal, int cellPixels, const std::string& caption);
+                             const Point& goal, int cellPixels, const std::string& caption,
+                             const PlanLegend& legend = PlanLegend());
 
 /// The grid's zones alone (no plan, start or goal), with the same legend, scale bar and caption.
 mrpt::img::CImage renderZones(const CostGrid& grid, int cellPixels, const std::string& caption);

@@ -1,5 +1,6 @@
 #include "plugin.h"
 
+#include "grid_plan_params.h"
 #include "render.h"
 
 #include <strata/errors.h>
@@ -15,14 +16,7 @@ namespace strata::ompl_planner {
 
 ParamSchema OmplPlanner::schema() {
   ParamSchema s;
-  s.required("map", ParamType::String)
-      .describe("Grid product to plan on (COccupancyGridMap2D), e.g. grid.grid");
-  s.required("start", ParamType::Pose2D)
-      .unitIs("m, m, deg")
-      .describe("Start pose in the map frame (heading unused)");
-  s.required("goal", ParamType::Pose2D)
-      .unitIs("m, m, deg")
-      .describe("Goal pose in the map frame (heading unused)");
+  grid_astar::declareGridRequestParams(s);
   s.choice("planner", "rrt_star",
            {"rrt_star", "prm_star", "rrt_connect", "bit_star", "informed_rrt_star"})
       .describe("OMPL planner: RRT*, PRM*, RRT-Connect, BIT* or informed RRT*");
@@ -31,28 +25,7 @@ ParamSchema OmplPlanner::schema() {
           "Minimise the grid cost (length x avoid/unknown cost factors) or the length "
           "(BIT*: always the length, see README)");
   // The cost grid: grid_astar's parameters, names and defaults (paper 001, III.B / IV.B).
-  s.real("robot_radius", 0.3)
-      .unitIs("m")
-      .range(0, 100)
-      .describe("Safe zone: cells whose centre is this close to an obstacle cell are lethal");
-  s.real("avoid_zone", 0.3)
-      .unitIs("m")
-      .range(0, 100)
-      .describe("Width of the avoid band beyond the safe zone (traversable at extra cost)");
-  s.real("avoid_cost", 2.0)
-      .min(0)
-      .describe("Extra cost per metre in the avoid band: its cells cost 1 + avoid_cost");
-  s.real("occupied_threshold", 0.65)
-      .range(0, 1)
-      .describe("Cells with p(occupied) above this are obstacles");
-  s.real("free_threshold", 0.4)
-      .range(0, 1)
-      .describe("Cells with p(occupied) below this are drivable; in between: unknown");
-  s.choice("unknown", "avoid", {"lethal", "avoid", "free"})
-      .describe("Unknown cells: lethal (and inflated), avoid (extra cost) or free");
-  s.real("unknown_cost", 1.0)
-      .min(0)
-      .describe("With unknown = avoid: extra cost per metre on unknown cells");
+  grid_astar::declareCostGridParams(s);
   s.real("time_budget", 1.0)
       .unitIs("s")
       .range(1e-4, 3600)
@@ -89,36 +62,15 @@ ParamSchema OmplPlanner::schema() {
 }
 
 void OmplPlanner::configure(const Params& params) {
-  mapName_ = params.getString("map");
-  if (mapName_.empty())
-    throw ConfigError(context().configFile, params.instance(), "map",
-                      "name the grid product to plan on, e.g. map = grid.grid");
-  start_ = params.getPose2D("start").asTPose();
-  goal_ = params.getPose2D("goal").asTPose();
+  const grid_astar::GridPlanSettings g =
+      grid_astar::readGridPlanParams(params, context().configFile);
+  mapName_ = g.map;
+  start_ = g.start;
+  goal_ = g.goal;
+  cost_ = g.cost;
   sampling_.planner = *parsePlannerType(params.getString("planner"));
   sampling_.objective =
       params.getString("objective") == "length" ? Objective::Length : Objective::Cost;
-  cost_.robotRadius = params.getReal("robot_radius");
-  cost_.avoidWidth = params.getReal("avoid_zone");
-  cost_.avoidCost = params.getReal("avoid_cost");
-  cost_.occupiedThreshold = params.getReal("occupied_threshold");
-  cost_.freeThreshold = params.getReal("free_threshold");
-  const std::string unknown = params.getString("unknown");
-  cost_.unknown = unknown == "lethal" ? grid_astar::UnknownPolicy::Lethal
-                  : unknown == "free" ? grid_astar::UnknownPolicy::Free
-                                      : grid_astar::UnknownPolicy::Avoid;
-  cost_.unknownCost = params.getReal("unknown_cost");
-  if (!(cost_.occupiedThreshold > 0 && cost_.occupiedThreshold < 1))
-    throw ConfigError(context().configFile, params.instance(), "occupied_threshold",
-                      "must be strictly between 0 and 1");
-  if (!(cost_.freeThreshold > 0 && cost_.freeThreshold < 1))
-    throw ConfigError(context().configFile, params.instance(), "free_threshold",
-                      "must be strictly between 0 and 1");
-  if (cost_.freeThreshold > cost_.occupiedThreshold)
-    throw ConfigError(context().configFile, params.instance(), "free_threshold",
-                      "free_threshold (" + params.values().at("free_threshold") +
-                          ") must not exceed occupied_threshold (" +
-                          params.values().at("occupied_threshold") + ")");
   timeBudget_ = params.getReal("time_budget");
   sampling_.maxIterations = static_cast<std::uint64_t>(params.getInt("max_iterations"));
   sampling_.range = params.getReal("range");
@@ -149,26 +101,6 @@ PlanRequest OmplPlanner::configuredRequest() const {
   return r;
 }
 
-namespace {
-PlanStatus toPlanStatus(GridPlanStatus s) {
-  switch (s) {
-    case GridPlanStatus::Found:
-      return PlanStatus::Found;
-    case GridPlanStatus::NoPath:
-      return PlanStatus::NoPath;
-    case GridPlanStatus::Timeout:
-      return PlanStatus::Timeout;
-    case GridPlanStatus::InvalidStart:
-      return PlanStatus::InvalidStart;
-    case GridPlanStatus::InvalidGoal:
-      return PlanStatus::InvalidGoal;
-    case GridPlanStatus::OutsideMap:
-      return PlanStatus::OutsideMap;
-  }
-  return PlanStatus::NoPath;
-}
-}  // namespace
-
 PlanResult OmplPlanner::plan(const PlanRequest& request) {
   using Clock = std::chrono::steady_clock;
   const auto t0 = Clock::now();
@@ -193,7 +125,7 @@ PlanResult OmplPlanner::plan(const PlanRequest& request) {
   totalSeconds_ = std::chrono::duration<double>(Clock::now() - t0).count();
 
   PlanResult r;
-  r.status = toPlanStatus(last_->status);
+  r.status = grid_astar::toPlanStatus(last_->status);
   r.rawPath = last_->rawPath;
   r.path = last_->path;
   r.length = last_->length;
@@ -224,7 +156,8 @@ void OmplPlanner::save() {
   const grid_astar::GridPlan shown = asGridPlan(*last_);
   const auto img =
       grid_astar::renderPlan(*grid_, &shown, Point(lastRequest_.start.x, lastRequest_.start.y),
-                             Point(lastRequest_.goal.x, lastRequest_.goal.y), cellPixels_, caption);
+                             Point(lastRequest_.goal.x, lastRequest_.goal.y), cellPixels_, caption,
+                             grid_astar::PlanLegend{"OMPL solution", "simplified path"});
   const std::string png = joinPath(dir, "plan.png");
   writeAtomically(png, [&](const std::string& tmp) {
     if (!img.saveToFile(tmp)) throw OutputError(png, "cannot write the PNG image");

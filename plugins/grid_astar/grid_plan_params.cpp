@@ -1,0 +1,95 @@
+#include "grid_plan_params.h"
+
+#include <strata/errors.h>
+
+namespace strata::grid_astar {
+
+void declareGridRequestParams(ParamSchema& s) {
+  s.required("map", ParamType::String)
+      .describe("Grid product to plan on (COccupancyGridMap2D), e.g. grid.grid");
+  s.required("start", ParamType::Pose2D)
+      .unitIs("m, m, deg")
+      .describe("Start pose in the map frame (heading unused)");
+  s.required("goal", ParamType::Pose2D)
+      .unitIs("m, m, deg")
+      .describe("Goal pose in the map frame (heading unused)");
+}
+
+// Paper 001, III.B / IV.B: obstacle, drivable and unknown cells, safe and avoid zones.
+void declareCostGridParams(ParamSchema& s) {
+  s.real("robot_radius", 0.3)
+      .unitIs("m")
+      .range(0, 100)
+      .describe("Safe zone: cells whose centre is this close to an obstacle cell are lethal");
+  s.real("avoid_zone", 0.3)
+      .unitIs("m")
+      .range(0, 100)
+      .describe("Width of the avoid band beyond the safe zone (traversable at extra cost)");
+  s.real("avoid_cost", 2.0)
+      .min(0)
+      .describe("Extra cost per metre in the avoid band: its cells cost 1 + avoid_cost");
+  s.real("occupied_threshold", 0.65)
+      .range(0, 1)
+      .describe("Cells with p(occupied) above this are obstacles");
+  s.real("free_threshold", 0.4)
+      .range(0, 1)
+      .describe("Cells with p(occupied) below this are drivable; in between: unknown");
+  s.choice("unknown", "avoid", {"lethal", "avoid", "free"})
+      .describe("Unknown cells: lethal (and inflated), avoid (extra cost) or free");
+  s.real("unknown_cost", 1.0)
+      .min(0)
+      .describe("With unknown = avoid: extra cost per metre on unknown cells");
+}
+
+GridPlanSettings readGridPlanParams(const Params& params, const std::string& configFile) {
+  GridPlanSettings g;
+  g.map = params.getString("map");
+  if (g.map.empty())
+    throw ConfigError(configFile, params.instance(), "map",
+                      "name the grid product to plan on, e.g. map = grid.grid");
+  g.start = params.getPose2D("start").asTPose();
+  g.goal = params.getPose2D("goal").asTPose();
+  CostParams& c = g.cost;
+  c.robotRadius = params.getReal("robot_radius");
+  c.avoidWidth = params.getReal("avoid_zone");
+  c.avoidCost = params.getReal("avoid_cost");
+  c.occupiedThreshold = params.getReal("occupied_threshold");
+  c.freeThreshold = params.getReal("free_threshold");
+  const std::string unknown = params.getString("unknown");
+  c.unknown = unknown == "lethal" ? UnknownPolicy::Lethal
+              : unknown == "free" ? UnknownPolicy::Free
+                                  : UnknownPolicy::Avoid;
+  c.unknownCost = params.getReal("unknown_cost");
+  if (!(c.occupiedThreshold > 0 && c.occupiedThreshold < 1))
+    throw ConfigError(configFile, params.instance(), "occupied_threshold",
+                      "must be strictly between 0 and 1");
+  if (!(c.freeThreshold > 0 && c.freeThreshold < 1))
+    throw ConfigError(configFile, params.instance(), "free_threshold",
+                      "must be strictly between 0 and 1");
+  if (c.freeThreshold > c.occupiedThreshold)
+    throw ConfigError(configFile, params.instance(), "free_threshold",
+                      "free_threshold (" + params.values().at("free_threshold") +
+                          ") must not exceed occupied_threshold (" +
+                          params.values().at("occupied_threshold") + ")");
+  return g;
+}
+
+PlanStatus toPlanStatus(GridPlanStatus s) {
+  switch (s) {
+    case GridPlanStatus::Found:
+      return PlanStatus::Found;
+    case GridPlanStatus::NoPath:
+      return PlanStatus::NoPath;
+    case GridPlanStatus::Timeout:
+      return PlanStatus::Timeout;
+    case GridPlanStatus::InvalidStart:
+      return PlanStatus::InvalidStart;
+    case GridPlanStatus::InvalidGoal:
+      return PlanStatus::InvalidGoal;
+    case GridPlanStatus::OutsideMap:
+      return PlanStatus::OutsideMap;
+  }
+  return PlanStatus::NoPath;
+}
+
+}  // namespace strata::grid_astar

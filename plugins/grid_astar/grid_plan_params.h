@@ -1,0 +1,37 @@
+/// @file grid_plan_params.h
+/// The parameters every planner on an occupancy-grid product shares (grid_astar, ompl_planner):
+/// the product, start and goal, and the cost grid (classification thresholds, safe and avoid
+/// zones, unknown cells) — declared, read and checked once so both planners apply exactly the
+/// same validity rule under the same names and defaults. Also the planner status mapping.
+#pragma once
+
+#include "cost_grid.h"
+#include "grid_planner.h"
+
+#include <strata/params.h>
+#include <strata/planner.h>
+
+#include <mrpt/math/TPose2D.h>
+
+#include <string>
+
+namespace strata::grid_astar {
+
+/// Declares map, start, goal.
+void declareGridRequestParams(ParamSchema& schema);
+/// Declares robot_radius, avoid_zone, avoid_cost, occupied_threshold, free_threshold, unknown,
+/// unknown_cost.
+void declareCostGridParams(ParamSchema& schema);
+
+struct GridPlanSettings {
+  std::string map;  ///< product name
+  mrpt::math::TPose2D start, goal;
+  CostParams cost;
+};
+
+/// Reads and checks both groups; throws ConfigError naming `configFile`, the section and key.
+GridPlanSettings readGridPlanParams(const Params& params, const std::string& configFile);
+
+PlanStatus toPlanStatus(GridPlanStatus status);
+
+}  // namespace strata::grid_astar
