@@ -242,6 +242,14 @@ int main(int argc, char** argv) {
   std::printf("  frame matches accepted %zu/%zu, neighbour %zu/%zu, loop candidates %zu\n",
               st.frameMatchesAccepted, st.frameMatches, st.neighbourMatchesAccepted,
               st.neighbourMatches, st.loopCandidates);
+  std::printf(
+      "  wide-basin searches %zu (%.1f %% of the nodes; %zu not distinct, %zu closures), "
+      "mean %.2f ms, max %.2f ms (CPU)\n",
+      st.wideSearches,
+      g.nodes().empty() ? 0.0 : 100.0 * st.wideSearches / static_cast<double>(g.nodes().size()),
+      st.wideAmbiguous, st.wideClosures,
+      st.wideSearches ? 1e3 * st.wideSeconds / static_cast<double>(st.wideSearches) : 0.0,
+      1e3 * st.wideMaxSeconds);
   std::printf("  optimisation: total %.1f ms, mean %.2f ms, max %.2f ms (CPU); final %.1f ms\n",
               1e3 * st.optimisationSeconds,
               st.optimisations ? 1e3 * st.optimisationSeconds / st.optimisations : 0.0,

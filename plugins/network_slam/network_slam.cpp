@@ -6,6 +6,8 @@
 #include <algorithm>
 #include <cmath>
 #include <ctime>
+#include <functional>
+#include <queue>
 #include <stdexcept>
 #include <utility>
 
@@ -43,6 +45,48 @@ NetworkSlam::NetworkSlam(const SlamOptions& options, std::unique_ptr<ScanMatcher
     throw std::invalid_argument(
         "network SLAM: loop-closure candidates must be older than the recent nodes matched "
         "(min node gap >= recent nodes + 2)");
+  if (options.wide.enabled) {
+    const WideLoopOptions& w = options.wide;
+    if (w.maxCandidates == 0 || w.everyNodes == 0)
+      throw std::invalid_argument(
+          "network SLAM: the wide loop search needs at least one candidate and everyNodes >= 1");
+    if (!(w.sampleStep > 0))
+      throw std::invalid_argument("network SLAM: the wide loop sample step must be > 0");
+    wide_ = std::make_unique<CorrelativeMatcher>(w.search);
+  }
+}
+
+void NetworkSlam::link(const GraphEdge& edge) {
+  graph_.addEdge(edge);
+  adjacency_.resize(graph_.nodes().size());
+  const double length = norm(edge.measurement);
+  adjacency_[edge.from].emplace_back(edge.to, length);
+  adjacency_[edge.to].emplace_back(edge.from, length);
+}
+
+std::vector<char> NetworkSlam::nodesWithin(std::size_t from, double limit) const {
+  // Dijkstra from `from`, stopped at `limit`.
+  std::vector<char> within(graph_.nodes().size(), 0);
+  std::vector<double> dist(graph_.nodes().size(), limit);
+  using Item = std::pair<double, std::size_t>;
+  std::priority_queue<Item, std::vector<Item>, std::greater<Item>> open;
+  dist[from] = 0;
+  open.emplace(0.0, from);
+  while (!open.empty()) {
+    const auto [d, n] = open.top();
+    open.pop();
+    if (within[n]) continue;
+    within[n] = 1;
+    if (n >= adjacency_.size()) continue;
+    for (const auto& [m, length] : adjacency_[n]) {
+      const double dm = d + length;
+      if (dm < dist[m]) {
+        dist[m] = dm;
+        open.emplace(dm, m);
+      }
+    }
+  }
+  return within;
 }
 
 bool NetworkSlam::accept(const MatchResult& r, const CPose2D& prediction,
@@ -173,21 +217,21 @@ NetworkSlam::LoopOutcome NetworkSlam::addNodeEdges(std::size_t id, const Scan2D&
   const std::size_t previous = id - 1;
   bool linked = false;
   if (frameMatch) {
-    graph_.addEdge({previous, id, frameMatch->pose, scanInformation(*frameMatch), EdgeKind::Scan});
+    link({previous, id, frameMatch->pose, scanInformation(*frameMatch), EdgeKind::Scan});
     linked = true;
   }
   // Odometry only between successive nodes (the paper: its edges depend on the orientation of
   // the node, so only successive positions keep the relations linear).
   if (options_.odometryEdges && haveOdometrySinceNode_) {
-    graph_.addEdge({previous, id, odometrySinceNode_,
-                    odometryInformation(odometryDistance_, odometryTurn_), EdgeKind::Odometry});
+    link({previous, id, odometrySinceNode_, odometryInformation(odometryDistance_, odometryTurn_),
+          EdgeKind::Odometry});
     linked = true;
   }
   if (!linked) {
     // Neither a match nor odometry: keep the network connected with the prediction, weakly.
-    graph_.addEdge({previous, id, relative_,
-                    odometryInformation(norm(relative_), std::abs(relative_.phi())) * 0.01,
-                    EdgeKind::Odometry});
+    link({previous, id, relative_,
+          odometryInformation(norm(relative_), std::abs(relative_.phi())) * 0.01,
+          EdgeKind::Odometry});
   }
 
   const CPose2D pose = graph_.nodes()[id].pose;
@@ -201,14 +245,23 @@ NetworkSlam::LoopOutcome NetworkSlam::addNodeEdges(std::size_t id, const Scan2D&
     ++stats_.neighbourMatches;
     const MatchResult r = matcher_->match(*scans_[k], scan, guess);
     if (!accept(r, guess, options_.sequential)) continue;
-    graph_.addEdge({k, id, r.pose, scanInformation(r), EdgeKind::Scan});
+    link({k, id, r.pose, scanInformation(r), EdgeKind::Scan});
     ++stats_.neighbourMatchesAccepted;
   }
 
   LoopOutcome outcome;
   if (!options_.loopClosure) return outcome;
-  // Loop closures: older nodes near the new node's estimate, nearest first.
+  // Loop closures: older nodes near the new node's estimate, nearest first. With the wide
+  // search on, the candidates whose prediction is uncertain go to it instead: from a prediction
+  // metres off, the local matcher can settle on a false alignment that passes the quality tests
+  // (shifted along a corridor).
   const double travelled = graph_.nodes()[id].travelled;
+  std::vector<char> near;  // nodes tied closely to the new node, computed when first needed
+  const auto uncertain = [&](std::size_t k) {
+    if (!wide_ || travelled - graph_.nodes()[k].travelled < options_.wide.minDrift) return false;
+    if (near.empty()) near = nodesWithin(id, options_.wide.minDrift);
+    return near[k] == 0;
+  };
   std::vector<std::pair<double, std::size_t>> candidates;
   for (std::size_t k = 0; k + options_.loopMinNodeGap <= id; ++k) {
     const GraphNode& n = graph_.nodes()[k];
@@ -216,6 +269,7 @@ NetworkSlam::LoopOutcome NetworkSlam::addNodeEdges(std::size_t id, const Scan2D&
     const CPose2D guess = pose - n.pose;
     const double d = norm(guess);
     if (d > options_.loopRadius || std::abs(guess.phi()) > options_.loopMaxAngle) continue;
+    if (uncertain(k)) continue;
     candidates.emplace_back(d, k);
   }
   const std::size_t tries = std::min(candidates.size(), options_.loopMaxCandidates);
@@ -227,14 +281,111 @@ NetworkSlam::LoopOutcome NetworkSlam::addNodeEdges(std::size_t id, const Scan2D&
     ++stats_.loopCandidates;
     const MatchResult r = matcher_->match(*scans_[k], scan, guess);
     if (!accept(r, guess, options_.loop)) continue;
-    graph_.addEdge({k, id, r.pose, scanInformation(r), EdgeKind::LoopClosure});
+    link({k, id, r.pose, scanInformation(r), EdgeKind::LoopClosure});
     ++outcome.accepted;
     const CPose2D correction = r.pose - guess;
     outcome.large = outcome.large || norm(correction) > options_.optimiseMinCorrection ||
                     std::abs(correction.phi()) > options_.optimiseMinCorrectionAngle;
   }
+  if (wide_) wideLoopClosures(id, scan, uncertain, outcome);
   stats_.loopClosures += outcome.accepted;
   return outcome;
+}
+
+void NetworkSlam::wideLoopClosures(std::size_t id, const Scan2D& scan,
+                                   const std::function<bool(std::size_t)>& uncertain,
+                                   LoopOutcome& outcome) {
+  const WideLoopOptions& w = options_.wide;
+  if (id < nextWideNode_) return;
+  const CPose2D pose = graph_.nodes()[id].pose;
+  const double travelled = graph_.nodes()[id].travelled;
+  std::vector<std::pair<double, std::size_t>> candidates;
+  for (std::size_t k = 0; k + options_.loopMinNodeGap <= id; ++k) {
+    const GraphNode& n = graph_.nodes()[k];
+    if (travelled - n.travelled < options_.loopMinTravel) continue;
+    const CPose2D guess = pose - n.pose;
+    const double d = norm(guess);
+    if (d > w.candidateRadius ||
+        std::abs(guess.phi()) > options_.loopMaxAngle + w.search.searchAngle)
+      continue;
+    if (uncertain(k)) candidates.emplace_back(d, k);
+  }
+  if (candidates.empty()) return;
+  nextWideNode_ = id + w.everyNodes;
+  const std::size_t tries = std::min(candidates.size(), w.maxCandidates);
+  std::partial_sort(candidates.begin(), candidates.begin() + static_cast<long>(tries),
+                    candidates.end());
+  const MatchAcceptance refine{options_.loop.minInlierFraction, options_.loop.maxMeanResidual,
+                               w.maxRefinement, w.maxRefinementAngle};
+  std::vector<Eigen::Vector2d> submap;
+  for (std::size_t c = 0; c < tries; ++c) {
+    const double started = cpuNow();
+    const std::size_t k = candidates[c].second;
+    const CPose2D& base = graph_.nodes()[k].pose;
+    // The candidate's submap: its neighbours along the path, in its frame.
+    submap.clear();
+    std::vector<std::pair<std::size_t, CPose2D>> members;
+    const std::size_t lo = k >= w.submapNodes ? k - w.submapNodes : 0;
+    for (std::size_t j = lo; j <= k + w.submapNodes && j + options_.loopMinNodeGap <= id; ++j) {
+      const CPose2D rel = graph_.nodes()[j].pose - base;
+      if (norm(rel) > w.submapRadius) continue;
+      sampleScan(scans_[j]->scan(), rel, w.sampleStep, submap);
+      members.emplace_back(j, rel);
+    }
+    const CPose2D guess = pose - base;
+    const CorrelativeResult peak = wide_->match(submap, scan, guess);
+    ++stats_.wideSearches;
+    bool accepted = false;
+    if (peak.ok && peak.score >= w.minScore) {
+      if (!peak.complete || peak.atWindowEdge || peak.secondScore >= w.maxPeakRatio * peak.score) {
+        ++stats_.wideAmbiguous;
+      } else {
+        // Refined against the submap node nearest to the peak (the most overlap), from the
+        // peak moved into that node's frame.
+        std::size_t best = 0;
+        for (std::size_t m = 1; m < members.size(); ++m)
+          if (norm(peak.pose - members[m].second) < norm(peak.pose - members[best].second))
+            best = m;
+        const std::size_t j = members[best].first;
+        const CPose2D start = peak.pose - members[best].second;
+        const MatchResult r = matcher_->match(*scans_[j], scan, start);
+        if (accept(r, start, refine)) {
+          // Confirmed by an earlier wide match of a recent node that moves the network the same
+          // way (the two closures agree with the chain between the two new nodes), or kept
+          // to confirm a later one: a false peak seldom repeats consistently.
+          const GraphEdge edge{j, id, r.pose, scanInformation(r), EdgeKind::LoopClosure};
+          const CPose2D implied = graph_.nodes()[j].pose + r.pose;
+          bool confirmed = w.confirmNodes == 0;
+          if (!confirmed && pendingWide_ && id <= pendingWide_->node + w.confirmNodes) {
+            const CPose2D byClosures = implied - pendingWide_->implied;
+            const CPose2D byChain = pose - graph_.nodes()[pendingWide_->node].pose;
+            const CPose2D diff = byClosures - byChain;
+            confirmed = norm(diff) <= w.confirmDistance && std::abs(diff.phi()) <= w.confirmAngle;
+          }
+          if (!confirmed) {
+            pendingWide_ = PendingWide{id, implied, edge};
+            ++stats_.wideUnconfirmed;
+          } else {
+            if (pendingWide_ && w.confirmNodes > 0) {
+              link(pendingWide_->edge);
+              ++outcome.accepted;
+              ++stats_.wideClosures;
+            }
+            pendingWide_.reset();
+            link(edge);
+            ++outcome.accepted;
+            ++stats_.wideClosures;
+            outcome.large = true;
+            accepted = true;
+          }
+        }
+      }
+    }
+    const double t = cpuNow() - started;
+    stats_.wideSeconds += t;
+    stats_.wideMaxSeconds = std::max(stats_.wideMaxSeconds, t);
+    if (accepted) break;
+  }
 }
 
 void NetworkSlam::optimise(unsigned iterations) {

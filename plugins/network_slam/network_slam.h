@@ -13,13 +13,15 @@
 ///   odometry integrated since; odometry only ever links successive nodes, as the paper says);
 /// - scan edges from the recent nodes whose scans overlap (near and similarly oriented);
 /// - loop-closure edges from older nodes within a radius of its estimate, accepted when the
-///   match quality is high.
+///   match quality is high; older nodes whose prediction is uncertain (linked to the new node
+///   only through a long chain of edges) go to the wide-basin search instead (WideLoopOptions).
 /// After an accepted loop closure the network is solved and every frame pose is recomputed
 /// (node pose ⊕ the frame's pose relative to its node): callers then re-read framePose().
 ///
 /// Frames: the world frame is that of `initialPose` at the first frame; poses are robot poses.
 #pragma once
 
+#include "correlative_matcher.h"
 #include "graph_solver.h"
 #include "pose_graph.h"
 #include "reference_scan.h"
@@ -28,6 +30,7 @@
 #include <mrpt/poses/CPose2D.h>
 
 #include <cstddef>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <vector>
@@ -56,6 +59,38 @@ struct MatchAcceptance {
   double maxCorrectionAngle = 0;     ///< rad: max heading change from the prediction
 };
 
+/// The wide-basin loop-closure search: candidates whose predicted relative pose is uncertain
+/// (the network links them to the new node only through a long chain of edges, e.g. after a long
+/// excursion) are not given to the local matcher but to a correlative search
+/// (correlative_matcher.h) over a window around the prediction against a submap of the candidate
+/// and its neighbouring nodes, then the scan matcher from its peak and the loop-closure quality
+/// tests.
+struct WideLoopOptions {
+  bool enabled = false;
+  /// m: a candidate is uncertain when the shortest chain of network edges from the new node to
+  /// it (each edge counted by its length; a loop closure links distant times over a short
+  /// distance) is at least this long.
+  double minDrift = 0;
+  double candidateRadius = 0;     ///< m: uncertain candidates within this of the new node
+  std::size_t maxCandidates = 0;  ///< nearest uncertain candidates searched per node
+  std::size_t everyNodes = 1;     ///< at most one node in this many searches
+  std::size_t submapNodes = 0;    ///< nodes on each side of the candidate in its submap
+  double submapRadius = 0;        ///< m: submap nodes within this of the candidate
+  double sampleStep = 0;          ///< m between submap samples along the scan polylines
+  double minScore = 0;            ///< least correlative score of the peak (0..1)
+  /// A peak is distinct when the best pose at least search.peakSeparation away scores below
+  /// this fraction of it (long corridors: a false alignment scores almost as high).
+  double maxPeakRatio = 0;
+  /// A wide closure is only used when another one found within this many nodes agrees with it
+  /// (0: no confirmation needed).
+  std::size_t confirmNodes = 0;
+  double confirmDistance = 0;     ///< m: largest disagreement of the two closures
+  double confirmAngle = 0;        ///< rad
+  double maxRefinement = 0;       ///< m: the matcher's result may move this far from the peak
+  double maxRefinementAngle = 0;  ///< rad
+  CorrelativeOptions search;
+};
+
 /// Every setting of the SLAM (defaults live in the plugin schema).
 struct SlamOptions {
   NodePolicy nodePolicy = NodePolicy::Distance;
@@ -82,6 +117,8 @@ struct SlamOptions {
   double loopMaxAngle = 0;            ///< rad, heading difference for overlap
   std::size_t loopMinNodeGap = 0;     ///< candidates are at least this many nodes back
 
+  WideLoopOptions wide;
+
   SolverOptions solver;
   /// A loop closure whose match moves the new node this much (m, or rad) from the network's
   /// prediction solves the network at once; smaller ones (a loop kept closed while the robot
@@ -98,6 +135,10 @@ struct SlamStatistics {
   std::size_t frameMatches = 0, frameMatchesAccepted = 0;
   std::size_t neighbourMatches = 0, neighbourMatchesAccepted = 0;
   std::size_t loopCandidates = 0, loopClosures = 0;
+  /// Wide-basin searches: run, their peaks rejected as not distinct, their closures accepted.
+  std::size_t wideSearches = 0, wideAmbiguous = 0, wideClosures = 0;
+  std::size_t wideUnconfirmed = 0;  ///< accepted matches kept waiting for a confirmation
+  double wideSeconds = 0, wideMaxSeconds = 0;
   std::size_t optimisations = 0;
   unsigned optimisationIterations = 0;
   // Times are CPU seconds of the calling thread.
@@ -161,12 +202,29 @@ class NetworkSlam {
   /// Add the new node `id` with its scan and every edge.
   LoopOutcome addNodeEdges(std::size_t id, const Scan2D& scan,
                            const std::optional<MatchResult>& frameMatch);
+  /// The wide-basin search for the new node `id` (after its other edges are in).
+  /// `uncertain(k)`: node k's prediction is uncertain (see WideLoopOptions::minDrift).
+  void wideLoopClosures(std::size_t id, const Scan2D& scan,
+                        const std::function<bool(std::size_t)>& uncertain, LoopOutcome& outcome);
+  /// Nodes whose shortest edge chain from `from` is shorter than `limit` (m).
+  std::vector<char> nodesWithin(std::size_t from, double limit) const;
+  void link(const GraphEdge& edge);
   void optimise(unsigned iterations);
 
   SlamOptions options_;
   std::unique_ptr<ScanMatcher> matcher_;
   std::unique_ptr<GraphSolver> solver_;
+  std::unique_ptr<CorrelativeMatcher> wide_;
   PoseGraph graph_;
+  /// Per node: (other node, edge length in m) of each edge, for nodesWithin().
+  std::vector<std::vector<std::pair<std::size_t, double>>> adjacency_;
+  std::size_t nextWideNode_ = 0;  ///< the first node id allowed to run a wide search
+  struct PendingWide {
+    std::size_t node;              ///< the new node it was found for
+    mrpt::poses::CPose2D implied;  ///< that node's world pose by the closure
+    GraphEdge edge;
+  };
+  std::optional<PendingWide> pendingWide_;  ///< a wide closure waiting for confirmation
   std::vector<std::shared_ptr<const ReferenceScan>> scans_;
   std::vector<FrameRecord> frames_;
   SlamStatistics stats_;

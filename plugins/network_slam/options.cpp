@@ -228,6 +228,109 @@ strata::ParamSchema schema() {
       .range(0, 180)
       .describe("loop closures: largest heading change from the network's prediction");
 
+  // Wide-basin loop closure (correlative search, Olson 2009).
+  s.boolean("wide_loop_closure", true)
+      .describe(
+          "for loop-closure candidates whose prediction is uncertain (wide_min_drift), search a "
+          "window around the prediction by correlation against the candidate's submap first");
+  s.real("wide_min_drift", 20)
+      .unitIs("m")
+      .range(0, 1e6)
+      .describe(
+          "a candidate is uncertain when the shortest chain of network edges from the new node "
+          "to it is at least this long (edges counted by their length)");
+  s.real("wide_candidate_radius", 8)
+      .unitIs("m")
+      .range(0, 1000)
+      .describe("uncertain candidates lie within this distance of the new node's estimate");
+  s.integer("wide_max_candidates", 1)
+      .range(1, 100)
+      .describe("nearest uncertain candidates searched per node");
+  s.integer("wide_every_nodes", 1)
+      .range(1, 1000000)
+      .describe("after a wide search, the next one is this many nodes later at the earliest");
+  s.integer("wide_submap_nodes", 5)
+      .range(0, 1000)
+      .describe("nodes before and after the candidate whose scans join its submap");
+  s.real("wide_submap_radius", 5)
+      .unitIs("m")
+      .range(0, 1000)
+      .describe("submap nodes lie within this distance of the candidate");
+  s.real("wide_sample_step", 0.05)
+      .unitIs("m")
+      .range(0.001, 10)
+      .describe("the submap's likelihood field is stamped every this much along its polylines");
+  s.real("wide_search_xy", 4)
+      .unitIs("m")
+      .range(0, 100)
+      .describe("half-width of the translation window around the prediction (x and y)");
+  s.real("wide_search_angle", 16)
+      .unitIs("deg")
+      .range(0, 180)
+      .describe("half-width of the heading window around the prediction");
+  s.real("wide_angle_step", 0.5)
+      .unitIs("deg")
+      .range(0.01, 90)
+      .describe("step between the headings tried");
+  s.real("wide_resolution", 0.05)
+      .unitIs("m")
+      .range(0.005, 10)
+      .describe("cell of the likelihood field and step of the translations tried");
+  s.real("wide_coarse_step", 0.4)
+      .unitIs("m")
+      .range(0.005, 100)
+      .describe(
+          "side of the blocks of translations bounded by the low-resolution field (Olson 2009 "
+          "multi-resolution search)");
+  s.real("wide_sigma", 0.1)
+      .unitIs("m")
+      .range(0.001, 10)
+      .describe("standard deviation of the likelihood field exp(-d^2 / 2 sigma^2)");
+  s.real("wide_max_range", 15)
+      .unitIs("m")
+      .range(0.1, 1000)
+      .describe("new-scan points farther than this from the robot are not used by the search");
+  s.real("wide_point_spacing", 0.2)
+      .unitIs("m")
+      .range(0, 10)
+      .describe("new-scan points closer than this to the last one used are skipped");
+  s.real("wide_min_score", 0.3)
+      .range(0, 1)
+      .describe("least correlative score (mean field value under the points) of the peak");
+  s.real("wide_peak_separation", 1.0)
+      .unitIs("m")
+      .range(0, 100)
+      .describe("a competing peak is at least this far (translation) from the best");
+  s.real("wide_max_peak_ratio", 0.85)
+      .range(0, 1)
+      .describe(
+          "the peak is distinct when the best competing peak scores below this fraction of it");
+  s.integer("wide_max_blocks", 3000)
+      .range(1, 100000000)
+      .describe("blocks evaluated at the fine resolution at most (more: ambiguous, rejected)");
+  s.integer("wide_confirm_nodes", 6)
+      .range(0, 1000)
+      .describe(
+          "a wide closure is used only when another wide closure found within this many nodes "
+          "agrees with it (0 = use each at once)");
+  s.real("wide_confirm_distance", 0.3)
+      .unitIs("m")
+      .range(0, 100)
+      .describe("two wide closures agree when they place the two nodes this close to the chain");
+  s.real("wide_confirm_angle", 2)
+      .unitIs("deg")
+      .range(0, 180)
+      .describe(
+          "two wide closures agree when they turn the two nodes this little against the chain");
+  s.real("wide_max_refinement", 0.3)
+      .unitIs("m")
+      .range(0, 100)
+      .describe("the scan matcher started at the peak may move this far from it");
+  s.real("wide_max_refinement_angle", 3)
+      .unitIs("deg")
+      .range(0, 180)
+      .describe("the scan matcher started at the peak may turn this much from it");
+
   // Solver.
   s.choice("solver", "lu_milios", {"lu_milios", "mrpt_spa"})
       .describe(
@@ -350,6 +453,38 @@ Options optionsFromParams(const strata::Params& p) {
   if (s.loopClosure && s.loopMinNodeGap < s.neighbourNodes + 2)
     throw bad("loop_min_node_gap", "must be at least neighbour_nodes + 2 (" +
                                        std::to_string(s.neighbourNodes + 2) + ")");
+  WideLoopOptions& w = s.wide;
+  w.enabled = s.loopClosure && p.getBool("wide_loop_closure");
+  w.minDrift = p.getReal("wide_min_drift");
+  w.candidateRadius = p.getReal("wide_candidate_radius");
+  w.maxCandidates = count("wide_max_candidates");
+  w.everyNodes = count("wide_every_nodes");
+  w.submapNodes = count("wide_submap_nodes");
+  w.submapRadius = p.getReal("wide_submap_radius");
+  w.sampleStep = p.getReal("wide_sample_step");
+  w.minScore = p.getReal("wide_min_score");
+  w.maxPeakRatio = p.getReal("wide_max_peak_ratio");
+  w.confirmNodes = count("wide_confirm_nodes");
+  w.confirmDistance = p.getReal("wide_confirm_distance");
+  w.confirmAngle = deg("wide_confirm_angle");
+  w.maxRefinement = p.getReal("wide_max_refinement");
+  w.maxRefinementAngle = deg("wide_max_refinement_angle");
+  CorrelativeOptions& cs = w.search;
+  cs.searchXY = p.getReal("wide_search_xy");
+  cs.searchAngle = deg("wide_search_angle");
+  cs.angleStep = deg("wide_angle_step");
+  cs.resolution = p.getReal("wide_resolution");
+  cs.coarseStep = p.getReal("wide_coarse_step");
+  cs.sigma = p.getReal("wide_sigma");
+  cs.maxRange = p.getReal("wide_max_range");
+  cs.pointSpacing = p.getReal("wide_point_spacing");
+  cs.peakSeparation = p.getReal("wide_peak_separation");
+  cs.boundRatio = w.maxPeakRatio;
+  cs.maxBlocks = count("wide_max_blocks");
+  if (w.enabled && cs.coarseStep < cs.resolution)
+    throw bad("wide_coarse_step", "must be at least wide_resolution");
+  if (w.enabled && cs.searchXY / cs.resolution > 4000)
+    throw bad("wide_resolution", "too fine for wide_search_xy (more than 4000 steps per axis)");
   s.solver.kind = p.getString("solver") == "mrpt_spa" ? SolverKind::MrptSpa : SolverKind::LuMilios;
   if (s.solver.kind == SolverKind::MrptSpa && !haveMrptGraphSlam())
     throw bad("solver",

@@ -105,6 +105,13 @@ strata::Report NetworkSlamLocalizer::report() const {
   r.numbers["edges_scan"] = static_cast<double>(g.countEdges(EdgeKind::Scan));
   r.numbers["loop_closures"] = static_cast<double>(g.countEdges(EdgeKind::LoopClosure));
   r.numbers["loop_candidates_matched"] = static_cast<double>(s.loopCandidates);
+  r.numbers["wide_searches"] = static_cast<double>(s.wideSearches);
+  r.numbers["wide_searches_ambiguous"] = static_cast<double>(s.wideAmbiguous);
+  r.numbers["wide_loop_closures"] = static_cast<double>(s.wideClosures);
+  r.numbers["wide_matches_unconfirmed"] = static_cast<double>(s.wideUnconfirmed);
+  r.numbers["wide_search_time_mean_ms"] =
+      1e3 * mean(s.wideSeconds, static_cast<double>(s.wideSearches));
+  r.numbers["wide_search_time_max_ms"] = 1e3 * s.wideMaxSeconds;
   r.numbers["frame_matches"] = static_cast<double>(s.frameMatches);
   r.numbers["frame_matches_accepted"] = static_cast<double>(s.frameMatchesAccepted);
   r.numbers["neighbour_matches"] = static_cast<double>(s.neighbourMatches);

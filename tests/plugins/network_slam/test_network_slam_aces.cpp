@@ -1,11 +1,13 @@
 // network_slam on the real ACES log (Radish CARMEN log + aces.relations), through the plugin,
 // scored with strata::relationError. Skipped when ../shared/datasets is absent.
 //
-// Issue 4's goal is a mean translational relation error under 0.05 m. This build reaches about
-// 0.11 m: the relations between scans less than 30 s apart are matched to 0.034 m, but three
-// revisits after long excursions (heading drift of 5-14°, position drift of 2-4 m) are outside
-// the basin of the loop-closure matcher, so their 90 relations average about 1.2 m. The
-// assertions below hold what is reached so that a regression fails; kGoal documents the target.
+// Issue 4's goal is a mean translational relation error under 0.05 m. The local loop-closure
+// matcher alone reached 0.113 m: the relations between scans less than 30 s apart are matched to
+// 0.034 m, but three revisits after long excursions (heading drift of 5-14°, position drift of
+// 2-4 m) were outside its basin, so their 90 relations averaged 1.16 m. The wide-basin search
+// (correlative search over ±4 m, ±16° against a submap, distinct peaks only, confirmed by a
+// second one) closes them: 0.0425 m in all, the 90 revisit relations 0.15 m. The assertions hold
+// what is reached (a little above it) so that a regression fails.
 #include "carmen_frames.h"
 #include "plugin.h"
 
@@ -26,7 +28,7 @@ namespace {
 const std::string kDir = std::string(STRATA_SHARED_DATASETS) + "/radish";
 const std::string kLog = kDir + "/aces.clf.bz2";
 const std::string kRelations = kDir + "/aces.relations";
-constexpr double kGoal = 0.05;  // m, issue 4 (not reached yet, see above)
+constexpr double kGoal = 0.05;  // m, issue 4
 
 bool haveAces() { return access(kLog.c_str(), R_OK) == 0 && access(kRelations.c_str(), R_OK) == 0; }
 
@@ -66,17 +68,23 @@ TEST(NetworkSlamAces, RelationErrorAndSpeed) {
             << " m (std " << r.translation.stddev << ", goal " << kGoal << "), rotation mean "
             << mrpt::RAD2DEG(r.rotation.mean) << " deg; relations < 30 s apart " << local
             << " m; nodes " << rep.numbers.at("nodes") << ", loop closures "
-            << rep.numbers.at("loop_closures") << ", node update mean "
+            << rep.numbers.at("loop_closures") << " (" << rep.numbers.at("wide_loop_closures")
+            << " by " << rep.numbers.at("wide_searches") << " wide searches, mean "
+            << rep.numbers.at("wide_search_time_mean_ms") << " ms, max "
+            << rep.numbers.at("wide_search_time_max_ms") << " ms), node update mean "
             << rep.numbers.at("node_update_time_mean_ms") << " ms, max "
             << rep.numbers.at("node_update_time_max_ms") << " ms (CPU)\n";
   RecordProperty("relation_error_mean_m", std::to_string(r.translation.mean));
   RecordProperty("relation_error_std_m", std::to_string(r.translation.stddev));
   EXPECT_EQ(r.used, relations.size());
   EXPECT_EQ(n, 7374u);
-  EXPECT_LT(local, 0.04);               // scan matching between nearby scans
-  EXPECT_LT(r.translation.mean, 0.15);  // all relations (goal kGoal not reached yet)
-  EXPECT_LT(mrpt::RAD2DEG(r.rotation.mean), 0.6);
-  EXPECT_GT(rep.numbers.at("loop_closures"), 100);
+  EXPECT_LT(local, 0.04);                // scan matching between nearby scans
+  EXPECT_LT(r.translation.mean, kGoal);  // all relations: 0.0425 m reached
+  EXPECT_LT(r.translation.mean, 0.047);
+  EXPECT_LT(r.translation.stddev, 0.1);  // 0.082: no revisit left far off
+  EXPECT_LT(mrpt::RAD2DEG(r.rotation.mean), 0.4);
+  EXPECT_GT(rep.numbers.at("loop_closures"), 300);
+  EXPECT_GE(rep.numbers.at("wide_loop_closures"), 6);
   EXPECT_GT(h.plugin().trajectory().revision(), 10u);
   EXPECT_LT(rep.numbers.at("node_update_time_mean_ms"), 20);  // 10 ms on an idle machine
   std::filesystem::remove_all(h.outputDir());
