@@ -98,11 +98,33 @@ std::string segmentsCsv(const std::vector<PlaneSegment>& initial,
 
 cv::Mat layerPicture(const ContourResult& r, int layer, int scale, const std::string& caption) {
   const Raster& ra = r.maps.raster;
+  // Only the part of the raster with data (free space, obstacles, contours), plus a margin.
+  cv::Mat any = r.maps.lrfFree | r.maps.obstacle[0];
+  for (int l = 1; l < kLayers; ++l) any |= r.maps.obstacle[l];
+  cv::Rect box = cv::boundingRect(any);
+  for (const auto* chains : {&r.initial, &r.final[layer]})
+    for (const auto& ch : *chains)
+      for (const auto& p : ch) box |= cv::Rect(p.x, p.y, 1, 1);
+  const int margin = 10;
+  box = cv::Rect(box.x - margin, box.y - margin, box.width + 2 * margin, box.height + 2 * margin) &
+        cv::Rect(0, 0, ra.nx, ra.ny);
+  if (box.empty()) box = cv::Rect(0, 0, ra.nx, ra.ny);
+  char where[96];
+  std::snprintf(where, sizeof where, "  x %.2f..%.2f y %.2f..%.2f m", ra.x0 + box.x * ra.cell,
+                ra.x0 + (box.x + box.width) * ra.cell, ra.y0 + box.y * ra.cell,
+                ra.y0 + (box.y + box.height) * ra.cell);
+  const std::string text = caption + where;
+  int baseline = 0;
+  const cv::Size textSize = cv::getTextSize(text, cv::FONT_HERSHEY_SIMPLEX, 0.4, 1, &baseline);
   const int captionRows = 22;
-  cv::Mat img(ra.ny * scale + captionRows, ra.nx * scale, CV_8UC3, cv::Scalar(255, 255, 255));
-  auto rowOf = [&](double iy) { return (ra.ny - 1 - iy) * scale; };  // north up
-  for (int iy = 0; iy < ra.ny; ++iy)
-    for (int ix = 0; ix < ra.nx; ++ix) {
+  cv::Mat img(box.height * scale + captionRows, std::max(box.width * scale, textSize.width + 8),
+              CV_8UC3, cv::Scalar(255, 255, 255));
+  auto px = [&](const cv::Point& p) {  // north up
+    return cv::Point((p.x - box.x) * scale + scale / 2,
+                     (box.y + box.height - 1 - p.y) * scale + scale / 2);
+  };
+  for (int iy = box.y; iy < box.y + box.height; ++iy)
+    for (int ix = box.x; ix < box.x + box.width; ++ix) {
       cv::Scalar colour;
       if (r.maps.obstacle[layer].at<unsigned char>(iy, ix))
         colour = cv::Scalar(0, 0, 0);
@@ -110,12 +132,10 @@ cv::Mat layerPicture(const ContourResult& r, int layer, int scale, const std::st
         colour = cv::Scalar(190, 190, 190);
       else
         continue;
-      cv::rectangle(img, cv::Rect(ix * scale, static_cast<int>(rowOf(iy)), scale, scale), colour,
+      const cv::Point c = px(cv::Point(ix, iy));
+      cv::rectangle(img, cv::Rect(c.x - scale / 2, c.y - scale / 2, scale, scale), colour,
                     cv::FILLED);
     }
-  auto px = [&](const cv::Point& p) {
-    return cv::Point(p.x * scale + scale / 2, static_cast<int>(rowOf(p.y)) + scale / 2);
-  };
   auto draw = [&](const Chains& chains, const cv::Scalar& colour) {
     for (const auto& ch : chains) {
       for (std::size_t i = 1; i < ch.size(); ++i)
@@ -125,9 +145,8 @@ cv::Mat layerPicture(const ContourResult& r, int layer, int scale, const std::st
   };
   draw(r.initial, cv::Scalar(255, 0, 0));       // blue (BGR)
   draw(r.final[layer], cv::Scalar(0, 0, 255));  // red
-  const int y = ra.ny * scale + 15;
-  cv::putText(img, caption, cv::Point(4, y), cv::FONT_HERSHEY_SIMPLEX, 0.4, cv::Scalar(0, 0, 0), 1,
-              cv::LINE_AA);
+  cv::putText(img, text, cv::Point(4, box.height * scale + 15), cv::FONT_HERSHEY_SIMPLEX, 0.4,
+              cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
   return img;
 }
 

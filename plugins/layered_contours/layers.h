@@ -65,9 +65,10 @@ struct LayerOptions {
   std::array<double, 4> bounds{0.60, 0.85, 1.20, 1.60};
   int minVoxels = 1;        ///< a cell with at least this many voxels is an obstacle cell
   int minClusterCells = 4;  ///< clusters in free space smaller than this are removed (Sec. IV-A)
-  /// Holes (4-connected) with fewer cells in a layer's obstacle cells are filled: sparse voxels
-  /// leave pores, e.g. in a desk top (not in the paper).
-  int minHoleCells = 4;
+  /// Holes (4-connected) with fewer cells in a layer's obstacle cells are filled: stereo voxels
+  /// leave pores, e.g. in a desk top (not in the paper; 100 cells = 0.25 m2, less than the
+  /// footprint of a 30 cm radius robot).
+  int minHoleCells = 100;
   double gridOccupied = 0.65;  ///< LRF grid: p(occupied) >= this is an obstacle cell (layer 0)
   double gridFree = 0.35;      ///< LRF grid: p(occupied) <= this is free space
   std::array<double, kLayers> sigma{4.0, 6.0, 6.0, 6.0};  ///< eq. 7 sigma per layer, pixels

@@ -50,11 +50,11 @@ ParamSchema LayeredContoursMapper::schema() {
       .describe(
           "Obstacle clusters lying in free space with fewer cells are removed (Sec. IV-A; size not "
           "given in the paper)");
-  s.integer("min_hole_cells", 4)
+  s.integer("min_hole_cells", 100)
       .range(0, 100000)
       .describe(
-          "Layers 1-3: holes with fewer cells in the obstacle cells are filled (pores of sparse "
-          "voxels; not in the paper)");
+          "Layers 1-3: holes of fewer cells enclosed by obstacle cells are filled (pores of "
+          "stereo voxels; 100 cells = 0.25 m2, under a 30 cm robot's footprint; not in the paper)");
   s.real("grid_occupied", 0.6)
       .range(0.5, 1)
       .describe("LRF grid: p(occupied) at or above this is a layer-0 obstacle cell");

@@ -18,3 +18,17 @@ if(TARGET strata_sim_world_core)
     target_compile_definitions(test_layered_contours_office PRIVATE STRATA_LC_WITH_GRID_BUILDER)
   endif()
 endif()
+
+# The pipeline through the host (needs the simulator, the stereo points, the voxel map and the
+# grid plugins): one run of the simulated office, about 15 s.
+if(TARGET strata_sim_world AND TARGET strata_omnistereo_points AND TARGET strata_voxel_map
+   AND TARGET strata_occupancy_grid_2d)
+  strata_add_test(test_layered_contours_pipeline
+    SOURCES test_layered_contours_pipeline.cpp
+    LIBRARIES strata_layered_contours_core strata_sim_world_core strata::framework
+    LABELS integration)
+  target_compile_definitions(test_layered_contours_pipeline PRIVATE
+    STRATA_WORLDS_DIR="${PROJECT_SOURCE_DIR}/datasets/worlds")
+  add_dependencies(test_layered_contours_pipeline strata strata_sim_world strata_omnistereo_points
+                   strata_voxel_map strata_occupancy_grid_2d strata_layered_contours)
+endif()
