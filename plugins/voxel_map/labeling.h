@@ -1,0 +1,116 @@
+/// @file labeling.h
+/// Voxel attributes from one observation (indoor paper Sec. III-A, Fig. 3): every voxel a ray
+/// of the observation crosses is *free* before the uncertainty volume around the observed
+/// point, *occupied* inside it, and *unknown* behind it; rays without a measurement label
+/// nothing. Each voxel gets one attribute per observation, so the Bayesian update (eqs. 1-2)
+/// is applied once per voxel and observation. Where several rays of one observation cross a
+/// voxel (Fig. 3 shows one pixel's region; near the sensor many pixels share a voxel) it is
+/// occupied when at least `occupiedFraction` of those rays say occupied (0: any ray, OctoMap's
+/// rule; the paper does not say).
+///
+/// Voxel keys are OctoMap's without its offset: voxel (i, j, k) is the cube
+/// [i r, (i + 1) r) x [j r, (j + 1) r) x [k r, (k + 1) r) of the world frame, r = voxel size.
+/// Rays are traversed like octomap::OcTree::computeRayKeys (Amanatides & Woo), in the same
+/// float arithmetic, so a point model (no uncertainty volume) labels exactly the voxels
+/// OcTree::insertPointCloud updates.
+#pragma once
+
+#include <array>
+#include <cmath>
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+namespace strata::voxel_map {
+
+struct Vec3f {
+  float x = 0, y = 0, z = 0;
+};
+
+/// Integer voxel coordinates (see the file comment).
+struct VoxelKey {
+  std::int32_t x = 0, y = 0, z = 0;
+  bool operator==(const VoxelKey& o) const { return x == o.x && y == o.y && z == o.z; }
+};
+
+enum Label : std::uint8_t { kNoLabel = 0, kFree = 1, kOccupied = 2 };
+
+/// One measured ray in the world frame.
+struct MeasuredRay {
+  Vec3f origin;              ///< sensor centre (m)
+  Vec3f end;                 ///< observed point, or the end of a ray without return (m)
+  float sigmaRange = 0;      ///< 1-sigma range uncertainty along the ray (m)
+  float sigmaDirection = 0;  ///< 1-sigma direction uncertainty (rad)
+  bool hit = true;           ///< false: no return, free up to `end`, nothing occupied
+};
+
+/// How rays become labels.
+struct LabelingOptions {
+  double voxel = 0.05;          ///< voxel edge (m), paper Sec. III: 5 cm
+  double occupiedSigmas = 0.5;  ///< half-size of the uncertainty volume in sigmas (Fig. 3)
+  /// A voxel crossed by several rays of one observation is occupied when at least this fraction
+  /// of them say so (0: any of them, as OctoMap's insertPointCloud).
+  double occupiedFraction = 0.6;
+};
+
+/// Counters of one labelling pass.
+struct LabelCounts {
+  std::size_t rays = 0, freeVoxels = 0, occupiedVoxels = 0;
+};
+
+/// The labels of one observation over a dense scratch box around it (reused between calls).
+class ObservationLabels {
+ public:
+  /// Label every voxel the rays cross (replacing the previous observation's labels).
+  /// Throws std::invalid_argument when the rays span more than `maxScratchVoxels`.
+  void label(const std::vector<MeasuredRay>& rays, const LabelingOptions& options,
+             std::size_t maxScratchVoxels = 256u << 20);
+
+  /// Call f(VoxelKey, Label) for every labelled voxel, z slowest, x fastest.
+  template <class F>
+  void forEach(F&& f) const {
+    for (int z = 0; z < n_[2]; ++z)
+      for (int y = 0; y < n_[1]; ++y) {
+        const std::uint8_t* row =
+            labels_.data() + (static_cast<std::size_t>(z) * n_[1] + y) * n_[0];
+        for (int x = 0; x < n_[0]; ++x)
+          if (row[x]) f(VoxelKey{k0_[0] + x, k0_[1] + y, k0_[2] + z}, static_cast<Label>(row[x]));
+      }
+  }
+  /// Rows of the box: f(firstKeyOfRow, const uint8_t* labels, count); for fast consumers.
+  template <class F>
+  void forEachRow(F&& f) const {
+    for (int z = 0; z < n_[2]; ++z)
+      for (int y = 0; y < n_[1]; ++y)
+        f(VoxelKey{k0_[0], k0_[1] + y, k0_[2] + z},
+          labels_.data() + (static_cast<std::size_t>(z) * n_[1] + y) * n_[0], n_[0]);
+  }
+  const LabelCounts& counts() const { return counts_; }
+  /// Bytes held by the scratch box.
+  std::size_t scratchBytes() const {
+    return labels_.capacity() + occ_.capacity() + free_.capacity();
+  }
+
+ private:
+  void traverse(const Vec3f& from, const Vec3f& to, std::uint8_t label, bool includeEnd);
+  std::size_t indexOf(const std::int32_t k[3]) const {
+    return (static_cast<std::size_t>(k[2] - k0_[2]) * n_[1] + (k[1] - k0_[1])) * n_[0] +
+           (k[0] - k0_[0]);
+  }
+  void mark(std::size_t i, std::uint8_t label) {
+    std::uint8_t& c = (label == kOccupied ? occ_ : free_)[i];
+    c = static_cast<std::uint8_t>(c + (c != 255));
+  }
+
+  double res_ = 0.05, inv_ = 20;
+  std::array<std::int32_t, 3> k0_{}, n_{};
+  std::vector<std::uint8_t> labels_, occ_, free_;  ///< labels; rays per voxel (saturating)
+  LabelCounts counts_;
+};
+
+/// OctoMap's coordToKey without the offset: floor(c / r), computed as floor(c * (1 / r)).
+inline std::int32_t keyOf(double c, double inverseVoxel) {
+  return static_cast<std::int32_t>(std::floor(inverseVoxel * c));
+}
+
+}  // namespace strata::voxel_map

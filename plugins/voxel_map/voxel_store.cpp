@@ -1,0 +1,231 @@
+#include "voxel_store.h"
+
+#include "bayes.h"
+
+#include <octomap/OcTree.h>
+
+#include <array>
+#include <cmath>
+#include <cstring>
+#include <limits>
+#include <stdexcept>
+#include <unordered_map>
+#include <vector>
+
+namespace strata::voxel_map {
+
+VoxelStore::~VoxelStore() = default;
+
+namespace {
+
+constexpr int kBlockBits = 3;
+constexpr int kBlockSide = 1 << kBlockBits;  // 8 voxels
+constexpr int kBlockVoxels = kBlockSide * kBlockSide * kBlockSide;
+
+// Floor division by 8 of a (possibly negative) key: arithmetic shift (defined since C++20,
+// what GCC and Clang always do).
+inline std::int32_t blockOf(std::int32_t k) { return k >> kBlockBits; }
+inline std::uint64_t packBlock(std::int32_t bx, std::int32_t by, std::int32_t bz) {
+  constexpr std::uint64_t mask = (1u << 21) - 1;
+  return ((static_cast<std::uint64_t>(bx) & mask) << 42) |
+         ((static_cast<std::uint64_t>(by) & mask) << 21) | (static_cast<std::uint64_t>(bz) & mask);
+}
+
+struct Clamp {
+  float lo, hi, prior;
+  float apply(float v, float delta) const {
+    if (std::isnan(v)) v = prior;
+    v += delta;
+    return v < lo ? lo : (v > hi ? hi : v);
+  }
+};
+
+class BlockStore final : public VoxelStore {
+ public:
+  explicit BlockStore(const StoreOptions& o)
+      : clamp_{voxel_map::logOdds(o.clampMin), voxel_map::logOdds(o.clampMax),
+               voxel_map::logOdds(o.prior)} {}
+
+  const char* name() const override { return "own"; }
+
+  void integrate(const ObservationLabels& labels, float occ, float fre) override {
+    const float delta[3] = {0.0f, fre, occ};
+    std::uint64_t cachedKey = std::numeric_limits<std::uint64_t>::max();
+    float* block = nullptr;
+    labels.forEachRow([&](const VoxelKey& first, const std::uint8_t* row, int n) {
+      const std::int32_t by = blockOf(first.y), bz = blockOf(first.z);
+      const int yz =
+          ((first.z - (bz << kBlockBits)) * kBlockSide + (first.y - (by << kBlockBits))) *
+          kBlockSide;
+      int x = 0;
+      while (x < n) {
+        // skip empty runs 8 bytes at a time
+        if (x + 8 <= n) {
+          std::uint64_t word;
+          std::memcpy(&word, row + x, 8);
+          if (word == 0) {
+            x += 8;
+            continue;
+          }
+        }
+        const std::uint8_t l = row[x];
+        if (l) {
+          const std::int32_t kx = first.x + x;
+          const std::int32_t bx = blockOf(kx);
+          const std::uint64_t key = packBlock(bx, by, bz);
+          if (key != cachedKey) {
+            block = blockAt(key);
+            cachedKey = key;
+          }
+          float& v = block[yz + (kx - (bx << kBlockBits))];
+          if (std::isnan(v)) ++known_;
+          v = clamp_.apply(v, delta[l]);
+        }
+        ++x;
+      }
+    });
+  }
+
+  void forEachKnown(const std::function<void(const VoxelKey&, float)>& f) const override {
+    for (const auto& [key, index] : index_) {
+      const auto& b = *blocks_[index];
+      const VoxelKey origin = unpack(key);
+      for (int i = 0; i < kBlockVoxels; ++i)
+        if (!std::isnan(b[i]))
+          f(VoxelKey{origin.x + (i & 7), origin.y + ((i >> 3) & 7), origin.z + (i >> 6)}, b[i]);
+    }
+  }
+
+  std::optional<float> logOdds(const VoxelKey& k) const override {
+    const auto bx = blockOf(k.x), by = blockOf(k.y), bz = blockOf(k.z);
+    auto it = index_.find(packBlock(bx, by, bz));
+    if (it == index_.end()) return std::nullopt;
+    const float v = (*blocks_[it->second])[((k.z - (bz << kBlockBits)) * kBlockSide +
+                                            (k.y - (by << kBlockBits))) *
+                                               kBlockSide +
+                                           (k.x - (bx << kBlockBits))];
+    if (std::isnan(v)) return std::nullopt;
+    return v;
+  }
+
+  std::size_t knownVoxels() const override { return known_; }
+
+  std::size_t memoryBytes() const override {
+    // blocks + their pointers + the hash map's buckets and nodes (key, value, next, cached hash)
+    return blocks_.size() * (sizeof(Block) + sizeof(std::unique_ptr<Block>)) +
+           index_.bucket_count() * sizeof(void*) +
+           index_.size() *
+               (sizeof(std::pair<const std::uint64_t, std::uint32_t>) + 2 * sizeof(void*));
+  }
+
+ private:
+  using Block = std::array<float, kBlockVoxels>;
+
+  static VoxelKey unpack(std::uint64_t key) {
+    auto field = [](std::uint64_t v) {
+      std::int32_t s = static_cast<std::int32_t>(v & ((1u << 21) - 1));
+      if (s & (1 << 20)) s -= (1 << 21);  // sign-extend 21 bits
+      return s << kBlockBits;
+    };
+    return VoxelKey{field(key >> 42), field(key >> 21), field(key)};
+  }
+
+  float* blockAt(std::uint64_t key) {
+    auto [it, inserted] = index_.try_emplace(key, static_cast<std::uint32_t>(blocks_.size()));
+    if (inserted) {
+      blocks_.push_back(std::make_unique<Block>());
+      blocks_.back()->fill(std::numeric_limits<float>::quiet_NaN());
+    }
+    return blocks_[it->second]->data();
+  }
+
+  Clamp clamp_;
+  std::unordered_map<std::uint64_t, std::uint32_t> index_;
+  std::vector<std::unique_ptr<Block>> blocks_;
+  std::size_t known_ = 0;
+};
+
+class OctomapStore final : public VoxelStore {
+ public:
+  explicit OctomapStore(const StoreOptions& o)
+      : tree_(o.voxel), prior_(voxel_map::logOdds(o.prior)) {
+    tree_.setClampingThresMin(o.clampMin);
+    tree_.setClampingThresMax(o.clampMax);
+  }
+  const char* name() const override { return "octomap"; }
+
+  void integrate(const ObservationLabels& labels, float occ, float fre) override {
+    labels.forEach([&](const VoxelKey& k, Label l) {
+      const auto a = octomapKey(k);
+      const octomap::OcTreeKey key(a[0], a[1], a[2]);
+      const float delta = l == kOccupied ? occ : fre;
+      if (!tree_.search(key)) {
+        ++known_;
+        tree_.updateNode(key, prior_ + delta);
+      } else {
+        tree_.updateNode(key, delta);
+      }
+    });
+  }
+
+  void forEachKnown(const std::function<void(const VoxelKey&, float)>& f) const override {
+    const int maxDepth = static_cast<int>(tree_.getTreeDepth());
+    for (auto it = tree_.begin_leafs(), end = tree_.end_leafs(); it != end; ++it) {
+      const octomap::OcTreeKey base = it.getKey();
+      const int side = 1 << (maxDepth - static_cast<int>(it.getDepth()));
+      // a pruned leaf stands for side^3 voxels with the same value; its key is its centre's
+      const int half = side / 2;
+      for (int dz = 0; dz < side; ++dz)
+        for (int dy = 0; dy < side; ++dy)
+          for (int dx = 0; dx < side; ++dx)
+            f(VoxelKey{static_cast<int>(base[0]) - 32768 - half + dx,
+                       static_cast<int>(base[1]) - 32768 - half + dy,
+                       static_cast<int>(base[2]) - 32768 - half + dz},
+              it->getLogOdds());
+    }
+  }
+
+  std::optional<float> logOdds(const VoxelKey& k) const override {
+    std::array<std::uint16_t, 3> a;
+    try {
+      a = octomapKey(k);
+    } catch (const std::out_of_range&) {
+      return std::nullopt;
+    }
+    const auto* n = tree_.search(octomap::OcTreeKey(a[0], a[1], a[2]));
+    if (!n) return std::nullopt;
+    return n->getLogOdds();
+  }
+
+  std::size_t knownVoxels() const override { return known_; }
+  std::size_t memoryBytes() const override { return tree_.memoryUsage(); }
+  const octomap::OcTree* octree() const override { return &tree_; }
+
+ private:
+  octomap::OcTree tree_;
+  float prior_;
+  std::size_t known_ = 0;
+};
+
+}  // namespace
+
+std::array<std::uint16_t, 3> octomapKey(const VoxelKey& key) {
+  const std::int32_t c[3] = {key.x, key.y, key.z};
+  std::array<std::uint16_t, 3> out{};
+  for (int i = 0; i < 3; ++i) {
+    if (c[i] < -32768 || c[i] > 32767)
+      throw std::out_of_range("voxel index " + std::to_string(c[i]) +
+                              " is beyond OctoMap's 16-bit keys (+-32768 voxels from the origin)");
+    out[i] = static_cast<std::uint16_t>(c[i] + 32768);
+  }
+  return out;
+}
+
+std::unique_ptr<VoxelStore> makeBlockStore(const StoreOptions& options) {
+  return std::make_unique<BlockStore>(options);
+}
+std::unique_ptr<VoxelStore> makeOctomapStore(const StoreOptions& options) {
+  return std::make_unique<OctomapStore>(options);
+}
+
+}  // namespace strata::voxel_map
