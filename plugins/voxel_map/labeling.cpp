@@ -1,6 +1,7 @@
 #include "labeling.h"
 
 #include <algorithm>
+#include <cstdlib>
 #include <limits>
 #include <stdexcept>
 #include <string>
@@ -151,8 +152,12 @@ void ObservationLabels::traverse(const Vec3f& from, const Vec3f& to, std::uint8_
     if (includeEnd) mark(endIndex, label);
     return;
   }
+  std::uint8_t* const count = (label == kOccupied ? occ_ : free_).data();
+  auto bump = [count](std::size_t i) {
+    count[i] = static_cast<std::uint8_t>(count[i] + (count[i] != 255));
+  };
   std::size_t idx = indexOf(k);
-  mark(idx, label);
+  bump(idx);
   float d[3] = {e[0] - o[0], e[1] - o[1], e[2] - o[2]};
   const float length =
       static_cast<float>(std::sqrt(static_cast<double>(d[0] * d[0] + d[1] * d[1] + d[2] * d[2])));
@@ -173,14 +178,33 @@ void ObservationLabels::traverse(const Vec3f& from, const Vec3f& to, std::uint8_
       tMax[i] = tDelta[i] = std::numeric_limits<double>::max();
     }
   }
+  // Scalars in registers: stores through the byte pointer may alias anything in memory, so
+  // nothing the loop reads lives there. After `remaining` steps the walk reaches the end voxel
+  // unless rounding made it overshoot an axis; then, as in OctoMap, only the length stops it.
+  double tx = tMax[0], ty = tMax[1], tz = tMax[2];
+  const double dx = tDelta[0], dy = tDelta[1], dz = tDelta[2];
+  const std::ptrdiff_t mx = move[0], my = move[1], mz = move[2];
+  const int sx = step[0], sy = step[1], sz = step[2];
+  int kx = k[0], ky = k[1], kz = k[2];
+  long remaining = std::labs(static_cast<long>(ke[0]) - kx) +
+                   std::labs(static_cast<long>(ke[1]) - ky) +
+                   std::labs(static_cast<long>(ke[2]) - kz);
+  const double len = length;
   for (;;) {
-    const int dim = tMax[0] < tMax[1] ? (tMax[0] < tMax[2] ? 0 : 2) : (tMax[1] < tMax[2] ? 1 : 2);
-    k[dim] += step[dim];
-    idx += move[dim];
-    tMax[dim] += tDelta[dim];
-    if (k[0] == ke[0] && k[1] == ke[1] && k[2] == ke[2]) break;
-    if (std::min(std::min(tMax[0], tMax[1]), tMax[2]) > length) break;
-    mark(idx, label);
+    if (tx < ty) {
+      if (tx < tz) {
+        kx += sx, idx += mx, tx += dx;
+      } else {
+        kz += sz, idx += mz, tz += dz;
+      }
+    } else if (ty < tz) {
+      ky += sy, idx += my, ty += dy;
+    } else {
+      kz += sz, idx += mz, tz += dz;
+    }
+    if (--remaining <= 0 && kx == ke[0] && ky == ke[1] && kz == ke[2]) break;
+    if (std::min(std::min(tx, ty), tz) > len) break;
+    bump(idx);
   }
   if (includeEnd) mark(endIndex, label);
 }
