@@ -7,8 +7,16 @@
 
 namespace strata::layered_contours {
 
-int Raster::col(double x) const { return static_cast<int>(std::floor((x - x0) / cell)); }
-int Raster::row(double y) const { return static_cast<int>(std::floor((y - y0) / cell)); }
+namespace {
+/// floor(v) as an int; far outside any raster (or not finite): -1.
+int cellIndex(double v) {
+  const double f = std::floor(v);
+  return f >= -1e9 && f <= 1e9 ? static_cast<int>(f) : -1;
+}
+}  // namespace
+
+int Raster::col(double x) const { return cellIndex((x - x0) / cell); }
+int Raster::row(double y) const { return cellIndex((y - y0) / cell); }
 
 namespace {
 

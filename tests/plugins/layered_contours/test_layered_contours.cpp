@@ -148,11 +148,12 @@ TEST(LayeredContoursLayers, SmallHolesInObstaclesAreFilled) {
 
 TEST(LayeredContoursLayers, VoxelsAreBinnedIntoTheirHeightBand) {
   Corridor c = makeCorridor();
-  c.voxels.push_back(Point3{5.0, 0.0, 0.3});   // below layer 1: not binned
-  c.voxels.push_back(Point3{5.0, 0.0, 1.7});   // above layer 3
-  c.voxels.push_back(Point3{50.0, 0.0, 1.0});  // outside the grid
+  c.voxels.push_back(Point3{5.0, 0.0, 0.3});     // below layer 1: not binned
+  c.voxels.push_back(Point3{5.0, 0.0, 1.7});     // above layer 3
+  c.voxels.push_back(Point3{50.0, 0.0, 1.0});    // outside the grid
+  c.voxels.push_back(Point3{1e30, -1e30, 1.0});  // far outside: no integer overflow
   const LayerMaps m = buildLayerMaps(c.grid, c.voxels, LayerOptions());
-  EXPECT_EQ(m.voxelsOutside, 3u);
+  EXPECT_EQ(m.voxelsOutside, 4u);
   EXPECT_EQ(m.raster.nx, 240);
   EXPECT_EQ(m.raster.ny, 80);
   // Layer 1 has the table, layers 2 and 3 only the walls.
