@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cstdlib>
+#include <cstring>
 #include <limits>
 #include <stdexcept>
 #include <string>
@@ -105,7 +106,7 @@ void ObservationLabels::label(const std::vector<MeasuredRay>& rays, const Labeli
     throw std::invalid_argument(
         "the rays of one observation span " + std::to_string(static_cast<long long>(total)) +
         " voxels, more than the limit of " + std::to_string(maxScratchVoxels));
-  labels_.assign(static_cast<std::size_t>(total), kNoLabel);
+  labels_.resize(static_cast<std::size_t>(total));  // every entry is written below
   occ_.assign(labels_.size(), 0);
   free_.assign(labels_.size(), 0);
 
@@ -125,9 +126,24 @@ void ObservationLabels::label(const std::vector<MeasuredRay>& rays, const Labeli
     }
   }
   const double f = options.occupiedFraction;
-  for (std::size_t i = 0; i < labels_.size(); ++i) {
+  const std::size_t n = labels_.size();
+  std::size_t i = 0;
+  for (; i < n; ++i) {
+    if ((i & 7) == 0 && i + 8 <= n) {  // skip untouched runs a word at a time
+      std::uint64_t a, b;
+      std::memcpy(&a, occ_.data() + i, 8);
+      std::memcpy(&b, free_.data() + i, 8);
+      if ((a | b) == 0) {
+        std::memset(labels_.data() + i, kNoLabel, 8);
+        i += 7;
+        continue;
+      }
+    }
     const unsigned occ = occ_[i], fre = free_[i];
-    if (occ + fre == 0) continue;
+    if (occ + fre == 0) {
+      labels_[i] = kNoLabel;
+      continue;
+    }
     const bool occupied = occ > 0 && occ >= f * (occ + fre);
     labels_[i] = occupied ? kOccupied : kFree;
     counts_.occupiedVoxels += occupied;
