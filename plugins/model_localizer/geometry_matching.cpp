@@ -114,7 +114,8 @@ double sadAtShift(const DistanceDistribution& model, const DistanceDistribution&
 }
 
 GeometryMatch matchDistributions(const DistanceDistribution& model,
-                                 const DistanceDistribution& local) {
+                                 const DistanceDistribution& local, int hypotheses,
+                                 int separation) {
   GeometryMatch best;
   const int n = local.bins;
   if (model.bins != n || n <= 0) return best;
@@ -135,11 +136,20 @@ GeometryMatch matchDistributions(const DistanceDistribution& model,
     }
   }
   best.sad = std::numeric_limits<double>::infinity();
-  for (int s = 0; s < n; ++s)
-    if (sads[static_cast<std::size_t>(s)] < best.sad) {
-      best.sad = sads[static_cast<std::size_t>(s)];
-      best.shift = s;
-    }
+  std::vector<char> excluded(static_cast<std::size_t>(n), 0);
+  for (int h = 0; h < std::max(1, hypotheses); ++h) {
+    int arg = -1;
+    for (int s = 0; s < n; ++s)
+      if (!excluded[static_cast<std::size_t>(s)] &&
+          (arg < 0 || sads[static_cast<std::size_t>(s)] < sads[static_cast<std::size_t>(arg)]))
+        arg = s;
+    if (arg < 0) break;
+    best.alternatives.emplace_back(arg, sads[static_cast<std::size_t>(arg)]);
+    for (int d = -separation + 1; d < separation; ++d)
+      excluded[static_cast<std::size_t>(((arg + d) % n + n) % n)] = 1;
+  }
+  best.shift = best.alternatives.front().first;
+  best.sad = best.alternatives.front().second;
   best.yaw = best.shift * (2.0 * M_PI / n);
   return best;
 }

@@ -66,13 +66,17 @@ struct GeometryMatch {
   int shift = 0;   ///< bins: model bin = (local bin + shift) mod bins
   double yaw = 0;  ///< rad in [0, 2 pi): robot heading = shift * bin width
   std::size_t comparedBins = 0;
+  /// The best shifts as (shift, sad), best first, at least `separation` bins apart (local
+  /// minima of the SAD over the orientation): alternatives[0] is (shift, sad) above.
+  std::vector<std::pair<int, double>> alternatives;
 };
 
 /// SAD of the two distributions minimised over every orientation shift (Sec. VII). The
 /// robot-frame azimuth phi is the world azimuth phi + yaw, so local bin i meets model bin
 /// (i + shift) mod bins.
 GeometryMatch matchDistributions(const DistanceDistribution& model,
-                                 const DistanceDistribution& local);
+                                 const DistanceDistribution& local, int hypotheses = 1,
+                                 int separation = 1);
 
 /// SAD at one given shift.
 double sadAtShift(const DistanceDistribution& model, const DistanceDistribution& local, int shift);

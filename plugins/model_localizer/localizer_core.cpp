@@ -58,7 +58,9 @@ std::vector<CandidateResult> ModelLocalizerCore::scoreFrame(const DistanceDistri
   std::vector<CandidateResult> out(n);
   for (std::size_t i = 0; i < n; ++i) {
     out[i].candidate = i;
-    out[i].geometry = matchDistributions(dists_[i], local);
+    out[i].geometry =
+        matchDistributions(dists_[i], local, options_.hypotheses, options_.hypothesisSeparation);
+    out[i].yaw = out[i].geometry.yaw;
   }
   if (!image.image || image.image->empty()) return out;
   // The union of the kept sets of every configuration that needs texture scores.
@@ -71,10 +73,18 @@ std::vector<CandidateResult> ModelLocalizerCore::scoreFrame(const DistanceDistri
   for (const TableRowSpec& row : options_.textureRows)
     for (std::size_t k : keptAfterGeometry(g, candidateSubset(n, row.candidates), row.kept))
       need.insert(k);
+  const double binWidth = options_.geometry.binWidth();
   for (std::size_t i : need) {
     const Candidate& c = model_.candidates[i];
-    out[i].texture = matchTexture(model_.segments, *image.image, image.camera, image.cameraHeight,
-                                  c.x, c.y, out[i].geometry.yaw, options_.texture);
+    for (const auto& [shift, sad] : out[i].geometry.alternatives) {
+      const double yaw = shift * binWidth;
+      const TextureMatch m = matchTexture(model_.segments, *image.image, image.camera,
+                                          image.cameraHeight, c.x, c.y, yaw, options_.texture);
+      if (!out[i].texture || m.sad < out[i].texture->sad) {
+        out[i].texture = m;
+        out[i].yaw = yaw;
+      }
+    }
   }
   return out;
 }
@@ -124,7 +134,7 @@ std::vector<CandidateScore> toScores(std::size_t frame, const Pose2& truth, cons
     s.candidateX = c.x;
     s.candidateY = c.y;
     s.geometrySad = r.geometry.sad;
-    s.orientation = r.geometry.yaw;
+    s.orientation = r.yaw;
     s.textureSad = r.texture ? r.texture->sad : std::nan("");
     s.textureMappedPx = r.texture ? r.texture->mapped : 0;
     s.distanceToTruth = std::hypot(c.x - truth.x, c.y - truth.y);

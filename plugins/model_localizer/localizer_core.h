@@ -56,6 +56,9 @@ struct CandidateResult {
   std::size_t candidate = 0;
   GeometryMatch geometry;
   std::optional<TextureMatch> texture;
+  /// The orientation (rad) the texture matched best among the geometry's hypotheses (the
+  /// geometry's best one when no texture was computed).
+  double yaw = 0;
 };
 
 struct LocalizerOptions {
@@ -64,6 +67,11 @@ struct LocalizerOptions {
   /// (candidates, kept) pairs whose kept candidates get a texture score: the localizer's own
   /// configuration and every evaluated Table I row.
   std::vector<TableRowSpec> textureRows;
+  /// Orientation hypotheses per candidate: the best SAD shifts at least `hypothesisSeparation`
+  /// bins apart; the texture matching tries each and keeps the best (symmetric places such as
+  /// a corridor give the geometry two orientations of similar SAD).
+  int hypotheses = 3;
+  int hypothesisSeparation = 30;
 };
 
 /// The test image of one frame for the appearance matching.

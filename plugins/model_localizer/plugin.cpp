@@ -71,6 +71,15 @@ ParamSchema ModelLocalizer::schema() {
   s.real("texture_min_mapped_fraction", 0.02)
       .range(0, 1)
       .describe("candidates mapping less of the panorama get no texture score");
+  s.integer("orientation_hypotheses", 3)
+      .range(1, 36)
+      .describe(
+          "orientations per candidate tried by the texture matching: the best SAD shifts, "
+          "hypothesis_separation apart (1: the geometry's best only)");
+  s.real("hypothesis_separation", 30)
+      .unitIs("deg")
+      .range(1, 180)
+      .describe("minimum angle between two orientation hypotheses of a candidate");
   s.integer("yaw_refine_bins", 3)
       .range(0, 90)
       .describe(
@@ -155,6 +164,9 @@ void ModelLocalizer::configure(const Params& p) {
     own_.candidates = static_cast<std::size_t>(*n);
   }
   own_.kept = static_cast<std::size_t>(p.getInt("kept"));
+  o.hypotheses = useTexture_ ? static_cast<int>(p.getInt("orientation_hypotheses")) : 1;
+  o.hypothesisSeparation = std::max(
+      1, static_cast<int>(std::lround(p.getReal("hypothesis_separation") / 360.0 * g.bins)));
   if (useTexture_) {
     o.textureRows.push_back(own_);
     for (const TableRowSpec& r : rows_)
@@ -236,9 +248,8 @@ void ModelLocalizer::process(Frame& frame) {
   const auto results = core_->scoreFrame(local, fi);
   const std::size_t chosen = core_->choose(results, own_);
   const Candidate& c = core_->model().candidates[chosen];
-  const double yaw =
-      useTexture_ ? core_->refineYaw(chosen, results[chosen].geometry.yaw, fi, yawRefineBins_)
-                  : results[chosen].geometry.yaw;
+  const double yaw = useTexture_ ? core_->refineYaw(chosen, results[chosen].yaw, fi, yawRefineBins_)
+                                 : results[chosen].yaw;
   frame.pose = mrpt::poses::CPose3D(c.x, c.y, 0, yaw, 0, 0);
 
   FrameResult fr;

@@ -17,7 +17,8 @@ struct CandidateScore {
   std::size_t candidate = 0;                 ///< index into candidates.tum
   double candidateX = 0, candidateY = 0;     ///< m
   double geometrySad = 0;                    ///< m (geometry_matching.h)
-  double orientation = 0;                    ///< rad, from the geometry matching
+  double orientation =
+      0;  ///< rad: the orientation hypothesis the texture matched best (else the geometry's)
   /// Mean absolute grey-level difference over the mapped region (texture_matching.h); NaN when
   /// not computed (the candidate was kept in no evaluated row), +inf when too little was mapped.
   double textureSad = 0;
