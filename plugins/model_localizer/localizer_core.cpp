@@ -68,10 +68,13 @@ std::vector<CandidateResult> ModelLocalizerCore::scoreFrame(const DistanceDistri
   for (std::size_t i = 0; i < n; ++i) {
     g[i].candidate = i;
     g[i].geometrySad = out[i].geometry.sad;
+    g[i].candidateX = model_.candidates[i].x;
+    g[i].candidateY = model_.candidates[i].y;
   }
   std::set<std::size_t> need;
   for (const TableRowSpec& row : options_.textureRows)
-    for (std::size_t k : keptAfterGeometry(g, candidateSubset(n, row.candidates), row.kept))
+    for (std::size_t k : keptAfterGeometry(g, candidateSubset(n, row.candidates), row.kept,
+                                           options_.keptSeparation))
       need.insert(k);
   const double binWidth = options_.geometry.binWidth();
   for (std::size_t i : need) {
@@ -96,8 +99,11 @@ std::size_t ModelLocalizerCore::choose(const std::vector<CandidateResult>& resul
     g[i].candidate = results[i].candidate;
     g[i].geometrySad = results[i].geometry.sad;
     g[i].textureSad = results[i].texture ? results[i].texture->sad : std::nan("");
+    g[i].candidateX = model_.candidates[results[i].candidate].x;
+    g[i].candidateY = model_.candidates[results[i].candidate].y;
   }
-  const auto kept = keptAfterGeometry(g, candidateSubset(results.size(), row.candidates), row.kept);
+  const auto kept = keptAfterGeometry(g, candidateSubset(results.size(), row.candidates), row.kept,
+                                      options_.keptSeparation);
   return g[bestByTexture(g, kept)].candidate;
 }
 

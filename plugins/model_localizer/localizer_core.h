@@ -71,6 +71,8 @@ struct LocalizerOptions {
   /// bins apart; the texture matching tries each and keeps the best (symmetric places such as
   /// a corridor give the geometry two orientations of similar SAD).
   int hypotheses = 3;
+  /// m; kept candidates at least this far apart (keptAfterGeometry; 0 = the paper's best k).
+  double keptSeparation = 0;
   int hypothesisSeparation = 30;
 };
 

@@ -32,6 +32,10 @@ ParamSchema ModelLocalizer::schema() {
       .min(1)
       .describe(
           "candidates kept after the geometry matching for the texture matching (Table I: 5-20)");
+  s.real("kept_separation", 0.0)
+      .unitIs("m")
+      .range(0, 20)
+      .describe("kept candidates are at least this far apart (0: the plain best k, as the paper)");
   s.integer("local_frames", 10)
       .min(1)
       .describe("consecutive frames forming the local 3D map (Sec. VII: 10)");
@@ -164,6 +168,7 @@ void ModelLocalizer::configure(const Params& p) {
     own_.candidates = static_cast<std::size_t>(*n);
   }
   own_.kept = static_cast<std::size_t>(p.getInt("kept"));
+  o.keptSeparation = p.getReal("kept_separation");
   o.hypotheses = useTexture_ ? static_cast<int>(p.getInt("orientation_hypotheses")) : 1;
   o.hypothesisSeparation = std::max(
       1, static_cast<int>(std::lround(p.getReal("hypothesis_separation") / 360.0 * g.bins)));
@@ -279,7 +284,8 @@ void ModelLocalizer::process(Frame& frame) {
 }
 
 std::vector<TableRow> ModelLocalizer::table() const {
-  return computeTable1(scores_, core_->model().candidates.size(), rows_, correctDistance_);
+  return computeTable1(scores_, core_->model().candidates.size(), rows_, correctDistance_,
+                       core_->options().keptSeparation);
 }
 
 void ModelLocalizer::save() {

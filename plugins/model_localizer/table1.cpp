@@ -40,8 +40,8 @@ std::vector<std::size_t> candidateSubset(std::size_t total, std::size_t count) {
 }
 
 std::vector<std::size_t> keptAfterGeometry(const std::vector<CandidateScore>& s,
-                                           const std::vector<std::size_t>& subset,
-                                           std::size_t kept) {
+                                           const std::vector<std::size_t>& subset, std::size_t kept,
+                                           double separation) {
   std::vector<std::size_t> idx;
   std::vector<char> in(s.empty() ? 0
                                  : 1 + std::max_element(s.begin(), s.end(),
@@ -58,8 +58,20 @@ std::vector<std::size_t> keptAfterGeometry(const std::vector<CandidateScore>& s,
     if (s[a].geometrySad != s[b].geometrySad) return s[a].geometrySad < s[b].geometrySad;
     return s[a].candidate < s[b].candidate;
   });
-  if (idx.size() > kept) idx.resize(kept);
-  return idx;
+  if (separation <= 0) {
+    if (idx.size() > kept) idx.resize(kept);
+    return idx;
+  }
+  std::vector<std::size_t> out;
+  for (std::size_t i : idx) {
+    if (out.size() >= kept) break;
+    bool near = false;
+    for (std::size_t j : out)
+      near = near || std::hypot(s[i].candidateX - s[j].candidateX,
+                                s[i].candidateY - s[j].candidateY) < separation;
+    if (!near) out.push_back(i);
+  }
+  return out;
 }
 
 std::size_t bestByTexture(const std::vector<CandidateScore>& s,
@@ -74,7 +86,8 @@ std::size_t bestByTexture(const std::vector<CandidateScore>& s,
 
 std::vector<TableRow> computeTable1(const std::vector<CandidateScore>& scores,
                                     std::size_t totalCandidates,
-                                    const std::vector<TableRowSpec>& rows, double correctDistance) {
+                                    const std::vector<TableRowSpec>& rows, double correctDistance,
+                                    double separation) {
   std::map<std::size_t, std::vector<CandidateScore>> byFrame;
   for (const CandidateScore& c : scores) byFrame[c.frame].push_back(c);
   std::vector<TableRow> out;
@@ -85,7 +98,7 @@ std::vector<TableRow> computeTable1(const std::vector<CandidateScore>& scores,
     if (r.available) {
       const auto subset = candidateSubset(totalCandidates, spec.candidates);
       for (const auto& [frame, fs] : byFrame) {
-        const auto kept = keptAfterGeometry(fs, subset, spec.kept);
+        const auto kept = keptAfterGeometry(fs, subset, spec.kept, separation);
         if (kept.empty()) continue;
         ++r.testData;
         bool anyCorrect = false;

@@ -49,9 +49,11 @@ std::vector<std::size_t> candidateSubset(std::size_t total, std::size_t count);
 
 /// Per frame, the scores of the subset ranked by geometry SAD (ascending, ties by index).
 /// Returns the indices (into `frameScores`) of the best `kept`.
+/// With `separation` > 0 (m) a candidate within that distance of an already kept one is passed
+/// over (non-maximum suppression; 0 = the paper's plain best k).
 std::vector<std::size_t> keptAfterGeometry(const std::vector<CandidateScore>& frameScores,
-                                           const std::vector<std::size_t>& subset,
-                                           std::size_t kept);
+                                           const std::vector<std::size_t>& subset, std::size_t kept,
+                                           double separation = 0);
 
 /// Of the kept scores, the index of the best by texture SAD (NaN / inf rank last, ties by
 /// geometry SAD), or the best by geometry when none has a texture score.
@@ -64,7 +66,7 @@ std::size_t bestByTexture(const std::vector<CandidateScore>& frameScores,
 std::vector<TableRow> computeTable1(const std::vector<CandidateScore>& scores,
                                     std::size_t totalCandidates,
                                     const std::vector<TableRowSpec>& rows,
-                                    double correctDistance = 1.5);
+                                    double correctDistance = 1.5, double separation = 0);
 
 /// "50/5, 50/10, 100/10, 100/20" -> rows; std::invalid_argument with the reason otherwise.
 std::vector<TableRowSpec> parseTableRows(const std::string& text);

@@ -150,6 +150,19 @@ TEST(Table1, CountsCorrectGeometryTextureAndGeometryOnly) {
   EXPECT_NE(ml::table1Markdown(t, 1.5).find("| 3 | 4 | 2 | 1 | 1 | 33.3 |"), std::string::npos);
 }
 
+TEST(Table1, KeptSeparationPassesOverNeighboursOfKeptCandidates) {
+  // Candidates 0.2 m apart on a line; geometry ranks 0, 1, 2, 3, 4.
+  std::vector<ml::CandidateScore> s;
+  for (std::size_t c = 0; c < 5; ++c) {
+    s.push_back(score(0, c, double(c), 1.0, 0.0));
+    s.back().candidateX = 0.2 * static_cast<double>(c);
+  }
+  const auto all = ml::candidateSubset(5, 5);
+  EXPECT_EQ(ml::keptAfterGeometry(s, all, 3), (std::vector<std::size_t>{0, 1, 2}));
+  EXPECT_EQ(ml::keptAfterGeometry(s, all, 3, 0.3), (std::vector<std::size_t>{0, 2, 4}));
+  EXPECT_EQ(ml::keptAfterGeometry(s, all, 3, 0.5), (std::vector<std::size_t>{0, 3}));
+}
+
 TEST(Table1, RowsParseAndScoresRoundTrip) {
   const auto rows = ml::parseTableRows("50/5, 50/10,100/10 100/20");
   ASSERT_EQ(rows.size(), 4u);
