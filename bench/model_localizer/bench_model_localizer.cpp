@@ -196,7 +196,7 @@ int main(int argc, char** argv) {
                 "correct texture", "success rate % (ratio)", "geometry-only %");
     std::printf("%-10s | %-24s | %-24s | %-26s | %s\n", "cand/kept", "paper  ours", "paper  ours",
                 "paper  ours  ours/paper", "ours");
-    for (const ml::TableRow& r : rows) {
+    for (const strata::TableRow& r : rows) {
       const PaperRow* p = nullptr;
       for (const PaperRow& q : kPaper)
         if (q.candidates == r.spec.candidates && q.kept == r.spec.kept) p = &q;
@@ -222,9 +222,9 @@ int main(int argc, char** argv) {
     for (double strict : {0.5, 0.3}) {
       std::printf("\nstricter: correct within %.1f m (paper: 1.5 m)\n", strict);
       const std::size_t total = h.plugin().core().model().candidates.size();
-      std::vector<ml::TableRowSpec> specs;
-      for (const ml::TableRow& r : rows) specs.push_back(r.spec);
-      for (const ml::TableRow& r : ml::computeTable1(h.plugin().scores(), total, specs, strict))
+      std::vector<strata::TableRowSpec> specs;
+      for (const strata::TableRow& r : rows) specs.push_back(r.spec);
+      for (const strata::TableRow& r : strata::computeTable1(h.plugin().scores(), total, specs, strict))
         if (r.available)
           std::printf(
               "%3zu/%-3zu  correct geometry %3zu, texture %3zu / %zu: success %.1f %%, "

@@ -25,6 +25,9 @@ Commands:
   evaluate (--run DIR | --trajectory FILE.tum) [--relations FILE] [--ground-truth FILE.tum]
            [--tolerance S] [--rpe-delta N] [--3d]
                          relation error (Kuemmerle et al. 2009) and ATE/RPE against ground truth
+  evaluate --run DIR --localization-table [--rows "50/5, 50/10, 100/10, 100/20"]
+           [--correct-distance M]
+                         place-recognition table of a localization run (indoor paper, Table I)
   simulate WORLD -o FILE.rawlog [--sensors lrf,rotating_laser,omnistereo] [--seed N]
            [--route NAME] [--set source.key=value]... [--overwrite]
                          simulate a robot driving a world's route into a rawlog (ground truth,

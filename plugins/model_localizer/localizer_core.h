@@ -6,7 +6,7 @@
 
 #include "geometry_matching.h"
 #include "model_files.h"
-#include "table1.h"
+#include <strata/place_recognition.h>
 #include "texture_matching.h"
 
 #include <strata/camera_models.h>

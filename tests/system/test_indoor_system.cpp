@@ -130,6 +130,17 @@ TEST(IndoorSystem, ModelAndLocalizationAgainstTheTrueOffice) {
   const auto& r = loc.at("reports").at("loc");
   std::cout << "Table I success rates: " << r.dump() << "\n";
   checkTable1(r);
+
+  // `strata evaluate` recomputes the same table from the run folder.
+  const auto ev = strata::test::runStrata("evaluate --run " + (dir / "loc_run").string() +
+                                          " --localization-table");
+  ASSERT_EQ(ev.exitCode, 0) << ev.err;
+  const auto evaluated =
+      nlohmann::json::parse(strata::test::readFile((dir / "loc_run/run.json").string()));
+  const auto& rows = evaluated.at("metrics").at("localization_table").at("rows");
+  ASSERT_EQ(rows.size(), 4u);
+  EXPECT_DOUBLE_EQ(rows[3].at("success_rate_pct").get<double>(),
+                   r.at("table1_100_20_success_rate_pct").get<double>());
   fs::remove_all(dir);
 }
 

@@ -6,7 +6,7 @@
 #include "model_files.h"
 #include "observations.h"
 #include "plugin.h"
-#include "table1.h"
+#include <strata/place_recognition.h>
 #include "texture_matching.h"
 
 #include <strata/errors.h>
@@ -30,8 +30,8 @@ std::string readText(const std::string& p) {
   return {std::istreambuf_iterator<char>(in), {}};
 }
 
-ml::CandidateScore score(std::size_t frame, std::size_t cand, double geo, double tex, double d) {
-  ml::CandidateScore s;
+strata::CandidateScore score(std::size_t frame, std::size_t cand, double geo, double tex, double d) {
+  strata::CandidateScore s;
   s.frame = frame;
   s.candidate = cand;
   s.geometrySad = geo;
@@ -112,17 +112,17 @@ std::vector<ml::LocalPoint> idealPoints(const ml::Model& m, double x, double y, 
 }  // namespace
 
 TEST(Table1, SubsetIsEveryNth) {
-  const auto s = ml::candidateSubset(100, 50);
+  const auto s = strata::candidateSubset(100, 50);
   ASSERT_EQ(s.size(), 50u);
   EXPECT_EQ(s[0], 0u);
   EXPECT_EQ(s[1], 2u);
   EXPECT_EQ(s[49], 98u);
-  EXPECT_EQ(ml::candidateSubset(10, 20).size(), 10u);
+  EXPECT_EQ(strata::candidateSubset(10, 20).size(), 10u);
 }
 
 TEST(Table1, CountsCorrectGeometryTextureAndGeometryOnly) {
   // 4 candidates, 3 frames; rows 4/2 and 2/1 (subset {0, 2}).
-  std::vector<ml::CandidateScore> s;
+  std::vector<strata::CandidateScore> s;
   // frame 0: geometry ranks 1, 0, 2, 3; candidate 0 is correct and best by texture.
   s.push_back(score(0, 0, 2.0, 1.0, 0.5));
   s.push_back(score(0, 1, 1.0, 5.0, 3.0));
@@ -135,7 +135,7 @@ TEST(Table1, CountsCorrectGeometryTextureAndGeometryOnly) {
   s.push_back(score(2, 1, 2.0, 1.0, 3.0));
   s.push_back(score(2, 2, 3.0, 3.0, 3.0));
   s.push_back(score(2, 3, 4.0, 0.1, 1.0));
-  const auto t = ml::computeTable1(s, 4, {{4, 2}, {2, 1}, {8, 2}}, 1.5);
+  const auto t = strata::computeTable1(s, 4, {{4, 2}, {2, 1}, {8, 2}}, 1.5);
   ASSERT_EQ(t.size(), 3u);
   EXPECT_EQ(t[0].testData, 3u);
   EXPECT_EQ(t[0].correctGeometry, 1u);      // frame 0 (kept 1, 0)
@@ -147,43 +147,43 @@ TEST(Table1, CountsCorrectGeometryTextureAndGeometryOnly) {
   EXPECT_EQ(t[1].correctTexture, 1u);
   EXPECT_EQ(t[1].correctGeometryOnly, 1u);
   EXPECT_FALSE(t[2].available);
-  EXPECT_NE(ml::table1Markdown(t, 1.5).find("| 3 | 4 | 2 | 1 | 1 | 33.3 |"), std::string::npos);
+  EXPECT_NE(strata::table1Markdown(t, 1.5).find("| 3 | 4 | 2 | 1 | 1 | 33.3 |"), std::string::npos);
 }
 
 TEST(Table1, KeptSeparationPassesOverNeighboursOfKeptCandidates) {
   // Candidates 0.2 m apart on a line; geometry ranks 0, 1, 2, 3, 4.
-  std::vector<ml::CandidateScore> s;
+  std::vector<strata::CandidateScore> s;
   for (std::size_t c = 0; c < 5; ++c) {
     s.push_back(score(0, c, double(c), 1.0, 0.0));
     s.back().candidateX = 0.2 * static_cast<double>(c);
   }
-  const auto all = ml::candidateSubset(5, 5);
-  EXPECT_EQ(ml::keptAfterGeometry(s, all, 3), (std::vector<std::size_t>{0, 1, 2}));
-  EXPECT_EQ(ml::keptAfterGeometry(s, all, 3, 0.3), (std::vector<std::size_t>{0, 2, 4}));
-  EXPECT_EQ(ml::keptAfterGeometry(s, all, 3, 0.5), (std::vector<std::size_t>{0, 3}));
+  const auto all = strata::candidateSubset(5, 5);
+  EXPECT_EQ(strata::keptAfterGeometry(s, all, 3), (std::vector<std::size_t>{0, 1, 2}));
+  EXPECT_EQ(strata::keptAfterGeometry(s, all, 3, 0.3), (std::vector<std::size_t>{0, 2, 4}));
+  EXPECT_EQ(strata::keptAfterGeometry(s, all, 3, 0.5), (std::vector<std::size_t>{0, 3}));
 }
 
 TEST(Table1, RowsParseAndScoresRoundTrip) {
-  const auto rows = ml::parseTableRows("50/5, 50/10,100/10 100/20");
+  const auto rows = strata::parseTableRows("50/5, 50/10,100/10 100/20");
   ASSERT_EQ(rows.size(), 4u);
   EXPECT_EQ(rows[3].candidates, 100u);
   EXPECT_EQ(rows[3].kept, 20u);
-  EXPECT_THROW(ml::parseTableRows("50-5"), std::invalid_argument);
-  EXPECT_THROW(ml::parseTableRows("5/10"), std::invalid_argument);
-  std::vector<ml::CandidateScore> s = {score(3, 1, 2.5, 7.25, 0.75), score(3, 2, 1.0, NAN, 2.0),
+  EXPECT_THROW(strata::parseTableRows("50-5"), std::invalid_argument);
+  EXPECT_THROW(strata::parseTableRows("5/10"), std::invalid_argument);
+  std::vector<strata::CandidateScore> s = {score(3, 1, 2.5, 7.25, 0.75), score(3, 2, 1.0, NAN, 2.0),
                                        score(3, 0, 1.5, HUGE_VAL, 1.0)};
   s[0].orientation = 0.5;
   const std::string dir = strata::testing::makeTempFolder("ml-scores");
-  strata::writeTextFile(dir + "/s.csv", ml::scoresCsv(s));
-  const auto back = ml::readScoresCsv(dir + "/s.csv");
+  strata::writeTextFile(dir + "/s.csv", strata::scoresCsv(s));
+  const auto back = strata::readScoresCsv(dir + "/s.csv");
   ASSERT_EQ(back.size(), 3u);
   EXPECT_NEAR(back[0].orientation, 0.5, 1e-6);
   EXPECT_DOUBLE_EQ(back[0].textureSad, 7.25);
   EXPECT_TRUE(std::isnan(back[1].textureSad));
   EXPECT_TRUE(std::isinf(back[2].textureSad));
-  strata::writeTextFile(dir + "/bad.csv", ml::scoresCsv(s) + "3,1,2,x,1,1,1,1,1,1,1,1\n");
+  strata::writeTextFile(dir + "/bad.csv", strata::scoresCsv(s) + "3,1,2,x,1,1,1,1,1,1,1,1\n");
   try {
-    ml::readScoresCsv(dir + "/bad.csv");
+    strata::readScoresCsv(dir + "/bad.csv");
     FAIL();
   } catch (const strata::DataError& e) {
     EXPECT_EQ(e.record(), 5u);
@@ -411,7 +411,7 @@ TEST(Plugin, LocalizesInTheSyntheticRoomAndWritesTable1) {
   EXPECT_EQ(t[0].correctTexture, 2u);
   EXPECT_TRUE(fs::exists(h.outputDir() + "/table1.md"));
   EXPECT_TRUE(fs::exists(h.outputDir() + "/trajectory.tum"));
-  const auto scores = ml::readScoresCsv(h.outputDir() + "/localization_scores.csv");
+  const auto scores = strata::readScoresCsv(h.outputDir() + "/localization_scores.csv");
   EXPECT_EQ(scores.size(), 20u);
   fs::remove_all(dir);
   fs::remove_all(h.outputDir());

@@ -123,7 +123,7 @@ TEST(OfficeTable1, ProtocolOnAWindowOfTestPositions) {
   h.finish();
   const auto rows = h.plugin().table();
   ASSERT_EQ(rows.size(), 4u);
-  for (const ml::TableRow& r : rows) {
+  for (const strata::TableRow& r : rows) {
     EXPECT_EQ(r.testData, 24u);
     EXPECT_GE(r.correctGeometry, r.correctTexture);
     RecordProperty(

@@ -50,7 +50,7 @@ TEST(OfficeRawlog, Table1ProtocolOnGeneratedTestFrames) {
   h.finish();
   const auto rows = h.plugin().table();
   ASSERT_EQ(rows.size(), 4u);
-  for (const ml::TableRow& r : rows) {
+  for (const strata::TableRow& r : rows) {
     EXPECT_EQ(r.testData, 20u);
     EXPECT_GE(r.correctGeometry, r.correctTexture);
   }

@@ -1,14 +1,18 @@
-/// @file table1.h
-/// The evaluation of the indoor paper's Table I, computed from the per-candidate scores of a
-/// localization run (`localization_scores.csv`), so that every row (initial candidates / kept
-/// after geometry matching) comes from one run. Plain C++: `strata evaluate` can call it too.
+/// @file place_recognition.h
+/// Two-stage place recognition scored like the indoor paper's Table I: every test frame has a
+/// score per candidate point from a first stage (geometry) and a second one (texture); a row
+/// keeps the best `kept` of `candidates` by the first and picks the best of those by the second,
+/// and is correct when that candidate lies within a distance of the true position. Computed from
+/// the per-candidate scores of one run (`localization_scores.csv`, written by model_localizer),
+/// so every row comes from the same run; `strata evaluate --run DIR --localization-table` and
+/// the localizer itself both use it.
 #pragma once
 
 #include <cstddef>
 #include <string>
 #include <vector>
 
-namespace strata::model_localizer {
+namespace strata {
 
 /// One line of localization_scores.csv: one candidate scored against one test frame.
 struct CandidateScore {
@@ -82,4 +86,4 @@ std::string scoresCsv(const std::vector<CandidateScore>& scores);
 /// Read it back (strata::DataError naming the file and line on a malformed line).
 std::vector<CandidateScore> readScoresCsv(const std::string& path);
 
-}  // namespace strata::model_localizer
+}  // namespace strata

@@ -1,4 +1,4 @@
-#include "table1.h"
+#include <strata/place_recognition.h>
 
 #include <strata/errors.h>
 #include <strata/line_reader.h>
@@ -11,7 +11,7 @@
 #include <sstream>
 #include <stdexcept>
 
-namespace strata::model_localizer {
+namespace strata {
 
 namespace {
 constexpr const char* kScoresHeader =
@@ -253,4 +253,4 @@ std::vector<CandidateScore> readScoresCsv(const std::string& path) {
   return out;
 }
 
-}  // namespace strata::model_localizer
+}  // namespace strata
