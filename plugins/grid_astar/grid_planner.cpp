@@ -62,32 +62,40 @@ std::string fmtBounds(const CostGrid& g) {
 
 }  // namespace
 
+EndpointCheck checkEndpoints(const CostGrid& grid, const Point& start, const Point& goal) {
+  EndpointCheck c;
+  if (!grid.containsPoint(start.x, start.y)) {
+    c.status = GridPlanStatus::OutsideMap;
+    c.message = "start " + fmtPoint(start) + " is outside the map, " + fmtBounds(grid);
+    return c;
+  }
+  if (!grid.containsPoint(goal.x, goal.y)) {
+    c.status = GridPlanStatus::OutsideMap;
+    c.message = "goal " + fmtPoint(goal) + " is outside the map, " + fmtBounds(grid);
+    return c;
+  }
+  grid.cellOf(start.x, start.y, c.sx, c.sy);
+  grid.cellOf(goal.x, goal.y, c.gx, c.gy);
+  if (grid.blocked(c.sx, c.sy)) {
+    c.status = GridPlanStatus::InvalidStart;
+    c.message = "start " + fmtPoint(start) + " lies in " + describeZone(grid.zone(c.sx, c.sy));
+  } else if (grid.blocked(c.gx, c.gy)) {
+    c.status = GridPlanStatus::InvalidGoal;
+    c.message = "goal " + fmtPoint(goal) + " lies in " + describeZone(grid.zone(c.gx, c.gy));
+  }
+  return c;
+}
+
 GridPlan planOnGrid(const CostGrid& grid, const Point& start, const Point& goal, double timeBudget,
                     const SmoothingParams& smoothing, SearchWorkspace* workspace) {
   GridPlan plan;
-  if (!grid.containsPoint(start.x, start.y)) {
-    plan.status = GridPlanStatus::OutsideMap;
-    plan.message = "start " + fmtPoint(start) + " is outside the map, " + fmtBounds(grid);
+  const EndpointCheck ends = checkEndpoints(grid, start, goal);
+  if (ends.status != GridPlanStatus::Found) {
+    plan.status = ends.status;
+    plan.message = ends.message;
     return plan;
   }
-  if (!grid.containsPoint(goal.x, goal.y)) {
-    plan.status = GridPlanStatus::OutsideMap;
-    plan.message = "goal " + fmtPoint(goal) + " is outside the map, " + fmtBounds(grid);
-    return plan;
-  }
-  int sx, sy, gx, gy;
-  grid.cellOf(start.x, start.y, sx, sy);
-  grid.cellOf(goal.x, goal.y, gx, gy);
-  if (grid.blocked(sx, sy)) {
-    plan.status = GridPlanStatus::InvalidStart;
-    plan.message = "start " + fmtPoint(start) + " lies in " + describeZone(grid.zone(sx, sy));
-    return plan;
-  }
-  if (grid.blocked(gx, gy)) {
-    plan.status = GridPlanStatus::InvalidGoal;
-    plan.message = "goal " + fmtPoint(goal) + " lies in " + describeZone(grid.zone(gx, gy));
-    return plan;
-  }
+  const int sx = ends.sx, sy = ends.sy, gx = ends.gx, gy = ends.gy;
   if (static_cast<double>(grid.width() + 2) * (grid.height() + 2) >
       static_cast<double>(std::numeric_limits<std::uint32_t>::max())) {
     plan.status = GridPlanStatus::NoPath;

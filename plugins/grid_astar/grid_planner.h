@@ -34,6 +34,16 @@ struct GridPlan {
 /// Length of a polyline, metres.
 double polylineLength(const std::vector<Point>& p);
 
+/// Start and goal checked before any search (shared by every planner on a CostGrid): both inside
+/// the map and on traversable cells. `status` is Found when they are, with their cells; else the
+/// status to report and a message naming the point and what it lies in.
+struct EndpointCheck {
+  GridPlanStatus status = GridPlanStatus::Found;
+  std::string message;
+  int sx = 0, sy = 0, gx = 0, gy = 0;
+};
+EndpointCheck checkEndpoints(const CostGrid& grid, const Point& start, const Point& goal);
+
 /// Plan from `start` to `goal` (metres, map frame). OutsideMap when either is off the grid
 /// (start checked first), InvalidStart / InvalidGoal when its cell is lethal (an obstacle, the
 /// safe zone, or unknown under UnknownPolicy::Lethal), NoPath when A* exhausts the reachable

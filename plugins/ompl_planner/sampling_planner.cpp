@@ -111,32 +111,6 @@ struct LevelGuard {
   ompl::msg::LogLevel previous;
 };
 
-std::string fmtPoint(const Point& p) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "(%.3f, %.3f)", p.x, p.y);
-  return buf;
-}
-
-std::string fmtBounds(const CostGrid& g) {
-  char buf[128];
-  std::snprintf(buf, sizeof buf, "x [%.3f, %.3f), y [%.3f, %.3f)", g.xMin(), g.xMax(), g.yMin(),
-                g.yMax());
-  return buf;
-}
-
-std::string describeZone(grid_astar::Zone z) {
-  switch (z) {
-    case grid_astar::Zone::Obstacle:
-      return "an obstacle cell";
-    case grid_astar::Zone::UnknownLethal:
-      return "an unknown cell (unknown cells are lethal)";
-    case grid_astar::Zone::Safe:
-      return "the safe zone (within the robot radius of an obstacle)";
-    default:
-      return "a traversable cell";
-  }
-}
-
 double seconds(Clock::time_point a, Clock::time_point b) {
   return std::chrono::duration<double>(b - a).count();
 }
@@ -191,27 +165,10 @@ SamplingPlan planWithOmpl(const CostGrid& grid, const Point& start, const Point&
   const auto t0 = Clock::now();
   SamplingPlan plan;
   plan.plannerName = plannerTypeName(params.planner);
-  if (!grid.containsPoint(start.x, start.y)) {
-    plan.status = GridPlanStatus::OutsideMap;
-    plan.message = "start " + fmtPoint(start) + " is outside the map, " + fmtBounds(grid);
-    return plan;
-  }
-  if (!grid.containsPoint(goal.x, goal.y)) {
-    plan.status = GridPlanStatus::OutsideMap;
-    plan.message = "goal " + fmtPoint(goal) + " is outside the map, " + fmtBounds(grid);
-    return plan;
-  }
-  int sx, sy, gx, gy;
-  grid.cellOf(start.x, start.y, sx, sy);
-  grid.cellOf(goal.x, goal.y, gx, gy);
-  if (grid.blocked(sx, sy)) {
-    plan.status = GridPlanStatus::InvalidStart;
-    plan.message = "start " + fmtPoint(start) + " lies in " + describeZone(grid.zone(sx, sy));
-    return plan;
-  }
-  if (grid.blocked(gx, gy)) {
-    plan.status = GridPlanStatus::InvalidGoal;
-    plan.message = "goal " + fmtPoint(goal) + " lies in " + describeZone(grid.zone(gx, gy));
+  const grid_astar::EndpointCheck ends = grid_astar::checkEndpoints(grid, start, goal);
+  if (ends.status != GridPlanStatus::Found) {
+    plan.status = ends.status;
+    plan.message = ends.message;
     return plan;
   }
   if (params.reachabilityCheck) {
