@@ -11,6 +11,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <regex>
 #include <sstream>
 #include <string>
 
@@ -56,6 +57,20 @@ inline CommandResult runStrata(const std::string& args, const std::string& env =
   r.err = readFile(errFile);
   std::filesystem::remove_all(tmp);
   return r;
+}
+
+/// The number `"key": value` in the report of `instance` inside run.json's text (-1 if absent).
+inline double reportNumber(const std::string& json, const std::string& instance,
+                           const std::string& key) {
+  const auto reports = json.find("\"reports\"");
+  if (reports == std::string::npos) return -1;
+  const auto block = json.find("\"" + instance + "\"", reports);
+  if (block == std::string::npos) return -1;
+  const std::regex number("\"" + key + "\": *([-0-9.eE+]+)");
+  std::smatch m;
+  const std::string tail = json.substr(block);
+  if (!std::regex_search(tail, m, number)) return -1;
+  return std::stod(m[1]);
 }
 
 /// Path of a file of Debian's mrpt-common datasets (installed by the project's setup).

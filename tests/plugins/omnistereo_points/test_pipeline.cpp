@@ -11,6 +11,8 @@
 #include <mrpt/obs/CSensoryFrame.h>
 #include <mrpt/serialization/CArchive.h>
 
+#include "strata_test_support.h"
+
 #include <gtest/gtest.h>
 
 #include <sys/wait.h>
@@ -27,25 +29,8 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::string readFile(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-/// The number `"key": value` in the block of `instance` inside run.json's reports.
-double reportNumber(const std::string& json, const std::string& instance, const std::string& key) {
-  const auto reports = json.find("\"reports\"");
-  if (reports == std::string::npos) return -1;
-  const auto block = json.find("\"" + instance + "\"", reports);
-  if (block == std::string::npos) return -1;
-  const std::regex number("\"" + key + "\": *([-0-9.eE+]+)");
-  std::smatch m;
-  const std::string tail = json.substr(block);
-  if (!std::regex_search(tail, m, number)) return -1;
-  return std::stod(m[1]);
-}
+using strata::test::readFile;
+using strata::test::reportNumber;
 
 struct RunOutcome {
   int exitCode = -1;

@@ -24,6 +24,7 @@ endif()
 if(TARGET strata AND TARGET strata_sim_world AND TARGET strata_scan_import)
   strata_add_test(test_virtual_scans_pipelines
     SOURCES test_pipelines.cpp
+    LIBRARIES strata::framework
     LABELS integration)
   add_dependencies(test_virtual_scans_pipelines strata strata_virtual_scans strata_sim_world
                    strata_scan_import)

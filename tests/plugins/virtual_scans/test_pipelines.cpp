@@ -2,6 +2,8 @@
 // (sim_rotating_laser -> virtual_scans) and the real 3DTK uos scans (uos_source ->
 // virtual_scans, from ../shared/datasets; skipped when absent). Checks the run succeeds, the
 // per-frame figures in run.json, and the pictures written in save().
+#include "strata_test_support.h"
+
 #include <gtest/gtest.h>
 
 #include <sys/wait.h>
@@ -18,25 +20,8 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::string readFile(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-/// The number `"key": value` inside the run.json report of instance `instance`.
-double reportNumber(const std::string& json, const std::string& instance, const std::string& key) {
-  const auto reports = json.find("\"reports\"");
-  if (reports == std::string::npos) return -1;
-  const auto block = json.find("\"" + instance + "\"", reports);
-  if (block == std::string::npos) return -1;
-  const std::regex number("\"" + key + "\": *([-0-9.eE+]+)");
-  std::smatch m;
-  const std::string tail = json.substr(block);
-  if (!std::regex_search(tail, m, number)) return -1;
-  return std::stod(m[1]);
-}
+using strata::test::readFile;
+using strata::test::reportNumber;
 
 struct RunResult {
   int exitCode = -1;
