@@ -224,7 +224,8 @@ int main(int argc, char** argv) {
       const std::size_t total = h.plugin().core().model().candidates.size();
       std::vector<strata::TableRowSpec> specs;
       for (const strata::TableRow& r : rows) specs.push_back(r.spec);
-      for (const strata::TableRow& r : strata::computeTable1(h.plugin().scores(), total, specs, strict))
+      for (const strata::TableRow& r :
+           strata::computeTable1(h.plugin().scores(), total, specs, strict))
         if (r.available)
           std::printf(
               "%3zu/%-3zu  correct geometry %3zu, texture %3zu / %zu: success %.1f %%, "

@@ -132,8 +132,7 @@ int main(int argc, char** argv) {
           snap(b.max.y + 0.5), cell, h - 0.5 * cell, h + 0.5 * cell, false);
       const auto grid = toOccupancyGridMap(cells);
       std::size_t both = 0, within = 0, withinNormal = 0, mrptOnSurface = 0, validityAgree = 0,
-                  beams = 0, mrptShort = 0, mrptLong = 0, steep = 0,
-                  withinSteep = 0;
+                  beams = 0, mrptShort = 0, mrptLong = 0, steep = 0, withinSteep = 0;
       double oursMs = 0, mrptMs = 0;
       std::vector<double> errors, normalErrors;
       for (const auto& s : officeSamples) {
@@ -211,8 +210,9 @@ int main(int argc, char** argv) {
           "  the same along the surface normal      : %.2f %% (median %.4f m, 95th pct %.4f m)\n",
           100.0 * withinNormal / std::max<std::size_t>(1, both), pct(normalErrors, 0.5),
           pct(normalErrors, 0.95));
-      std::printf("  beams within 60 deg of the normal      : %.2f %% of them within one cell (%zu)\n",
-                  100.0 * withinSteep / std::max<std::size_t>(1, steep), steep);
+      std::printf(
+          "  beams within 60 deg of the normal      : %.2f %% of them within one cell (%zu)\n",
+          100.0 * withinSteep / std::max<std::size_t>(1, steep), steep);
       std::printf(
           "  MRPT returns within a cell diagonal of a true surface: %.2f %% (others: %zu short,"
           " %zu long)\n",

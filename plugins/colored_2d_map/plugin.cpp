@@ -247,8 +247,8 @@ void ColoredMapMapper::save() {
   });
 
   occupancy_grid_2d::saveGridmapGz(*published_, joinPath(dir, "grid.gridmap.gz"));
-  std::snprintf(caption, sizeof caption, "%s: grid from %zu obstacle points",
-                productName_.c_str(), grid_->hitPoints);
+  std::snprintf(caption, sizeof caption, "%s: grid from %zu obstacle points", productName_.c_str(),
+                grid_->hitPoints);
   const auto gridPicture = grid_astar::renderZones(*costGrid_, gridCellPixels_, caption);
   const std::string gridPng = joinPath(dir, "grid.png");
   writeAtomically(gridPng, [&](const std::string& tmp) {

@@ -4,9 +4,9 @@
 /// matching of the candidates kept after the geometry.
 #pragma once
 
+#include <strata/place_recognition.h>
 #include "geometry_matching.h"
 #include "model_files.h"
-#include <strata/place_recognition.h>
 #include "texture_matching.h"
 
 #include <strata/camera_models.h>

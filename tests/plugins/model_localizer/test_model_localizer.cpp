@@ -1,12 +1,12 @@
 // Unit tests of the model_localizer core (no host, no data files): Table I arithmetic, the model
 // files and their errors, distance distributions, the local map, texture matching, and the
 // plugin through the harness on a synthetic room.
+#include <strata/place_recognition.h>
 #include "geometry_matching.h"
 #include "localizer_core.h"
 #include "model_files.h"
 #include "observations.h"
 #include "plugin.h"
-#include <strata/place_recognition.h>
 #include "texture_matching.h"
 
 #include <strata/errors.h>
@@ -30,7 +30,8 @@ std::string readText(const std::string& p) {
   return {std::istreambuf_iterator<char>(in), {}};
 }
 
-strata::CandidateScore score(std::size_t frame, std::size_t cand, double geo, double tex, double d) {
+strata::CandidateScore score(std::size_t frame, std::size_t cand, double geo, double tex,
+                             double d) {
   strata::CandidateScore s;
   s.frame = frame;
   s.candidate = cand;
@@ -171,7 +172,7 @@ TEST(Table1, RowsParseAndScoresRoundTrip) {
   EXPECT_THROW(strata::parseTableRows("50-5"), std::invalid_argument);
   EXPECT_THROW(strata::parseTableRows("5/10"), std::invalid_argument);
   std::vector<strata::CandidateScore> s = {score(3, 1, 2.5, 7.25, 0.75), score(3, 2, 1.0, NAN, 2.0),
-                                       score(3, 0, 1.5, HUGE_VAL, 1.0)};
+                                           score(3, 0, 1.5, HUGE_VAL, 1.0)};
   s[0].orientation = 0.5;
   const std::string dir = strata::testing::makeTempFolder("ml-scores");
   strata::writeTextFile(dir + "/s.csv", strata::scoresCsv(s));
