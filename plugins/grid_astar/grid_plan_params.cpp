@@ -2,6 +2,10 @@
 
 #include <strata/errors.h>
 
+#include <mrpt/maps/COccupancyGridMap2D.h>
+
+#include <chrono>
+
 namespace strata::grid_astar {
 
 void declareGridRequestParams(ParamSchema& s) {
@@ -90,6 +94,39 @@ PlanStatus toPlanStatus(GridPlanStatus s) {
       return PlanStatus::OutsideMap;
   }
   return PlanStatus::NoPath;
+}
+
+std::vector<ProductDecl> gridProductNeeds(const GridPlanSettings& s) {
+  return {ProductDecl::of<mrpt::maps::COccupancyGridMap2D>(s.map, "COccupancyGridMap2D")};
+}
+
+PlanRequest configuredPlanRequest(const GridPlanSettings& s, double timeBudget) {
+  PlanRequest r;
+  r.start = s.start;
+  r.goal = s.goal;
+  r.timeBudget = timeBudget;
+  return r;
+}
+
+double updateCostGrid(std::optional<CostGrid>& grid, const Products& products,
+                      const GridPlanSettings& s, const std::string& consumer) {
+  using Clock = std::chrono::steady_clock;
+  const auto t0 = Clock::now();
+  const auto map = products.get<mrpt::maps::COccupancyGridMap2D>(s.map, consumer);
+  if (!grid) grid.emplace();
+  grid->update(*map, s.cost);  // reuses the previous plan's memory
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+void reportCostGrid(const std::optional<CostGrid>& grid, Report& r) {
+  if (!grid) return;
+  r.numbers["inflation_time_s"] = grid->inflationSeconds();
+  r.numbers["cells_obstacle"] = static_cast<double>(grid->count(Zone::Obstacle));
+  r.numbers["cells_safe_zone"] = static_cast<double>(grid->count(Zone::Safe));
+  r.numbers["cells_avoid_zone"] = static_cast<double>(grid->count(Zone::Avoid));
+  r.numbers["cells_unknown"] =
+      static_cast<double>(grid->count(Zone::Unknown) + grid->count(Zone::UnknownLethal));
+  r.numbers["cells_drivable"] = static_cast<double>(grid->count(Zone::Drivable));
 }
 
 }  // namespace strata::grid_astar

@@ -10,10 +10,13 @@
 
 #include <strata/params.h>
 #include <strata/planner.h>
+#include <strata/products.h>
 
 #include <mrpt/math/TPose2D.h>
 
+#include <optional>
 #include <string>
+#include <vector>
 
 namespace strata::grid_astar {
 
@@ -33,5 +36,14 @@ struct GridPlanSettings {
 GridPlanSettings readGridPlanParams(const Params& params, const std::string& configFile);
 
 PlanStatus toPlanStatus(GridPlanStatus status);
+
+/// The glue every grid planner shares: the product it needs, its configured request, the cost
+/// grid rebuilt from the product at each plan (returns the seconds it took; `grid` keeps its
+/// memory between plans), and the zone counts for report().
+std::vector<ProductDecl> gridProductNeeds(const GridPlanSettings& settings);
+PlanRequest configuredPlanRequest(const GridPlanSettings& settings, double timeBudget);
+double updateCostGrid(std::optional<CostGrid>& grid, const Products& products,
+                      const GridPlanSettings& settings, const std::string& consumer);
+void reportCostGrid(const std::optional<CostGrid>& grid, Report& report);
 
 }  // namespace strata::grid_astar

@@ -34,10 +34,7 @@ ParamSchema GridAStarPlanner::schema() {
 
 void GridAStarPlanner::configure(const Params& params) {
   const GridPlanSettings g = readGridPlanParams(params, context().configFile);
-  mapName_ = g.map;
-  start_ = g.start;
-  goal_ = g.goal;
-  cost_ = g.cost;
+  settings_ = g;
   timeBudget_ = params.getReal("time_budget");
   smoothing_.enabled = params.getString("smoothing") == "catmull_rom";
   smoothing_.spacing = params.getReal("spline_spacing");
@@ -45,26 +42,16 @@ void GridAStarPlanner::configure(const Params& params) {
   cellPixels_ = static_cast<int>(params.getInt("png_cell_pixels"));
 }
 
-std::vector<ProductDecl> GridAStarPlanner::needs() const {
-  return {ProductDecl::of<mrpt::maps::COccupancyGridMap2D>(mapName_, "COccupancyGridMap2D")};
-}
+std::vector<ProductDecl> GridAStarPlanner::needs() const { return gridProductNeeds(settings_); }
 
 PlanRequest GridAStarPlanner::configuredRequest() const {
-  PlanRequest r;
-  r.start = start_;
-  r.goal = goal_;
-  r.timeBudget = timeBudget_;
-  return r;
+  return configuredPlanRequest(settings_, timeBudget_);
 }
 
 PlanResult GridAStarPlanner::plan(const PlanRequest& request) {
   using Clock = std::chrono::steady_clock;
   const auto t0 = Clock::now();
-  const auto map =
-      context().products->get<mrpt::maps::COccupancyGridMap2D>(mapName_, context().instance);
-  if (!grid_) grid_.emplace();
-  grid_->update(*map, cost_);  // reuses the previous plan's memory
-  costGridSeconds_ = std::chrono::duration<double>(Clock::now() - t0).count();
+  costGridSeconds_ = updateCostGrid(grid_, *context().products, settings_, context().instance);
   // The cost grid counts against the budget too; A* gets what is left (at least a little, so
   // that a tiny budget still reports Timeout from the search rather than nothing).
   const double left = std::max(1e-4, request.timeBudget - costGridSeconds_);
@@ -110,7 +97,7 @@ void GridAStarPlanner::save() {
 
 Report GridAStarPlanner::report() const {
   Report r;
-  r.texts["map"] = mapName_;
+  r.texts["map"] = settings_.map;
   if (!last_) {
     r.texts["status"] = "not_planned";
     return r;
@@ -127,15 +114,7 @@ Report GridAStarPlanner::report() const {
   r.numbers["search_time_s"] = p.searchSeconds;
   r.numbers["smoothing_time_s"] = p.smoothingSeconds;
   r.numbers["cost_grid_time_s"] = costGridSeconds_;
-  if (grid_) {
-    r.numbers["inflation_time_s"] = grid_->inflationSeconds();
-    r.numbers["cells_obstacle"] = static_cast<double>(grid_->count(Zone::Obstacle));
-    r.numbers["cells_safe_zone"] = static_cast<double>(grid_->count(Zone::Safe));
-    r.numbers["cells_avoid_zone"] = static_cast<double>(grid_->count(Zone::Avoid));
-    r.numbers["cells_unknown"] =
-        static_cast<double>(grid_->count(Zone::Unknown) + grid_->count(Zone::UnknownLethal));
-    r.numbers["cells_drivable"] = static_cast<double>(grid_->count(Zone::Drivable));
-  }
+  reportCostGrid(grid_, r);
   r.numbers["spline_base_points"] = static_cast<double>(p.smoothing.basePoints);
   r.numbers["spline_points_added_back"] = static_cast<double>(p.smoothing.addedBack);
   r.numbers["spline_linear_segments"] = static_cast<double>(p.smoothing.linearSegments);

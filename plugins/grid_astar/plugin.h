@@ -5,6 +5,8 @@
 #include "cost_grid.h"
 #include "grid_planner.h"
 
+#include "grid_plan_params.h"
+
 #include <strata/params.h>
 #include <strata/planner.h>
 
@@ -36,10 +38,8 @@ class GridAStarPlanner : public Planner {
   const std::optional<GridPlan>& lastPlan() const { return last_; }
 
  private:
-  std::string mapName_;
-  CostParams cost_;
+  GridPlanSettings settings_;
   SmoothingParams smoothing_;
-  mrpt::math::TPose2D start_, goal_;
   double timeBudget_ = 1;
   int cellPixels_ = 1;
 

@@ -64,10 +64,7 @@ ParamSchema OmplPlanner::schema() {
 void OmplPlanner::configure(const Params& params) {
   const grid_astar::GridPlanSettings g =
       grid_astar::readGridPlanParams(params, context().configFile);
-  mapName_ = g.map;
-  start_ = g.start;
-  goal_ = g.goal;
-  cost_ = g.cost;
+  settings_ = g;
   sampling_.planner = *parsePlannerType(params.getString("planner"));
   sampling_.objective =
       params.getString("objective") == "length" ? Objective::Length : Objective::Cost;
@@ -90,25 +87,18 @@ void OmplPlanner::configure(const Params& params) {
 }
 
 std::vector<ProductDecl> OmplPlanner::needs() const {
-  return {ProductDecl::of<mrpt::maps::COccupancyGridMap2D>(mapName_, "COccupancyGridMap2D")};
+  return grid_astar::gridProductNeeds(settings_);
 }
 
 PlanRequest OmplPlanner::configuredRequest() const {
-  PlanRequest r;
-  r.start = start_;
-  r.goal = goal_;
-  r.timeBudget = timeBudget_;
-  return r;
+  return grid_astar::configuredPlanRequest(settings_, timeBudget_);
 }
 
 PlanResult OmplPlanner::plan(const PlanRequest& request) {
   using Clock = std::chrono::steady_clock;
   const auto t0 = Clock::now();
-  const auto map =
-      context().products->get<mrpt::maps::COccupancyGridMap2D>(mapName_, context().instance);
-  if (!grid_) grid_.emplace();
-  grid_->update(*map, cost_);
-  costGridSeconds_ = std::chrono::duration<double>(Clock::now() - t0).count();
+  costGridSeconds_ =
+      grid_astar::updateCostGrid(grid_, *context().products, settings_, context().instance);
   // Every plan of this instance uses the same seed: the same request on the same map gives the
   // same path (when max_iterations ends the search) however many plans ran before.
   const std::uint64_t seed64 =
@@ -166,7 +156,7 @@ void OmplPlanner::save() {
 
 Report OmplPlanner::report() const {
   Report r;
-  r.texts["map"] = mapName_;
+  r.texts["map"] = settings_.map;
   r.texts["planner"] = plannerTypeName(sampling_.planner);
   if (!last_) {
     r.texts["status"] = "not_planned";
@@ -198,16 +188,7 @@ Report OmplPlanner::report() const {
   r.numbers["motion_checks"] = static_cast<double>(p.motionChecks);
   r.numbers["seed"] = static_cast<double>(lastSeed_);
   r.numbers["plans"] = static_cast<double>(plans_);
-  if (grid_) {
-    using grid_astar::Zone;
-    r.numbers["inflation_time_s"] = grid_->inflationSeconds();
-    r.numbers["cells_obstacle"] = static_cast<double>(grid_->count(Zone::Obstacle));
-    r.numbers["cells_safe_zone"] = static_cast<double>(grid_->count(Zone::Safe));
-    r.numbers["cells_avoid_zone"] = static_cast<double>(grid_->count(Zone::Avoid));
-    r.numbers["cells_unknown"] =
-        static_cast<double>(grid_->count(Zone::Unknown) + grid_->count(Zone::UnknownLethal));
-    r.numbers["cells_drivable"] = static_cast<double>(grid_->count(Zone::Drivable));
-  }
+  grid_astar::reportCostGrid(grid_, r);
   return r;
 }
 

@@ -4,6 +4,8 @@
 
 #include "sampling_planner.h"
 
+#include "grid_plan_params.h"
+
 #include <strata/params.h>
 #include <strata/planner.h>
 
@@ -37,11 +39,9 @@ class OmplPlanner : public Planner {
   std::uint32_t lastSeed() const { return lastSeed_; }
 
  private:
-  std::string mapName_;
-  grid_astar::CostParams cost_;
+  grid_astar::GridPlanSettings settings_;
   SamplingParams sampling_;
   long long seedParam_ = 0;
-  mrpt::math::TPose2D start_, goal_;
   double timeBudget_ = 1;
   int cellPixels_ = 1;
 
