@@ -25,20 +25,6 @@ double medianSigmaRange(const TriangulatedImage& image) {
   return *mid;
 }
 
-std::size_t restoreLayerShapes(mrpt::obs::CObservation3DRangeScan& scan) {
-  const auto rows = scan.rangeImage.rows(), cols = scan.rangeImage.cols();
-  if (rows == cols) return 0;
-  std::size_t fixed = 0;
-  for (auto& [name, layer] : scan.rangeImageOtherLayers) {
-    if (layer.rows() != cols || layer.cols() != rows) continue;
-    mrpt::math::CMatrix_u16 m(rows, cols);
-    std::copy(layer.data(), layer.data() + layer.size(), m.data());
-    layer = std::move(m);
-    ++fixed;
-  }
-  return fixed;
-}
-
 mrpt::obs::CObservation3DRangeScan::Ptr toRangeScan(const TriangulatedImage& img,
                                                     const RangeScanOptions& o) {
   if (img.width != o.camera.width || img.height != o.camera.height)

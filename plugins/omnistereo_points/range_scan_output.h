@@ -35,13 +35,6 @@ inline double maxEncodableRange(float rangeUnits) { return 65535.0 * rangeUnits;
 mrpt::obs::CObservation3DRangeScan::Ptr toRangeScan(const TriangulatedImage& image,
                                                     const RangeScanOptions& options);
 
-/// MRPT 2.5.8 deserialises rangeImageOtherLayers with rows and columns swapped
-/// (CObservation3DRangeScan::serializeTo writes cols, rows; serializeFrom reads rows, cols), the
-/// values staying in their row-major order. This gives every layer whose shape is the range
-/// image's transposed back the range image's shape (same values, same order). Returns how many
-/// layers it reshaped. Call it on a scan read back from a rawlog; harmless otherwise.
-std::size_t restoreLayerShapes(mrpt::obs::CObservation3DRangeScan& scan);
-
 /// Median of the range sigmas of the points (m), 0 without points.
 double medianSigmaRange(const TriangulatedImage& image);
 

@@ -1,6 +1,7 @@
 #include "rawlog_reader.h"
 
 #include <strata/errors.h>
+#include <strata/mrpt_compat.h>
 
 #include <mrpt/core/bits_math.h>
 #include <mrpt/obs/CActionCollection.h>
@@ -432,6 +433,7 @@ void RawlogReader::onSensoryFrame(const mrpt::obs::CSensoryFrame::Ptr& sf, std::
   mrpt::Clock::time_point time{};
   for (const auto& o : *sf) {
     if (!o) continue;
+    strata::repairDeserialized(*o);  // MRPT 2.5.8 defects (mrpt_compat.h)
     if (!validTime(time) && validTime(o->timestamp)) time = o->timestamp;
     entries.push_back({o, record});
   }
@@ -460,6 +462,7 @@ bool RawlogReader::isTrigger(const CObservation& obs) {
 }
 
 void RawlogReader::onObservation(const CObservation::Ptr& obs, std::size_t record) {
+  strata::repairDeserialized(*obs);  // MRPT 2.5.8 defects (mrpt_compat.h)
   if (labelsSeen_.size() < 64 || labelsSeen_.count(obs->sensorLabel))
     ++labelsSeen_[obs->sensorLabel];
   if (!isTrigger(*obs)) {

@@ -5,6 +5,7 @@
 #include "triangulation.h"
 
 #include <strata/camera_models.h>
+#include <strata/mrpt_compat.h>
 
 #include <mrpt/io/CMemoryStream.h>
 #include <mrpt/serialization/CArchive.h>
@@ -101,10 +102,10 @@ TEST(OmniStereoRangeScan, FollowsTheDocumentedContract) {
   ar >> back;
   EXPECT_EQ(back.rangeImage(60, 100), obs->rangeImage(60, 100));
   ASSERT_EQ(back.rangeImageOtherLayers.count(kSigmaRangeLayer), 1u);
-  // MRPT 2.5.8 reads the extra layers back transposed in shape; restoreLayerShapes() undoes it.
+  // MRPT 2.5.8 reads the extra layers back transposed in shape; the SDK's repair undoes it.
   EXPECT_EQ(back.rangeImageOtherLayers.at(kSigmaRangeLayer).rows(), 720);
-  EXPECT_EQ(restoreLayerShapes(back), 2u);
-  EXPECT_EQ(restoreLayerShapes(back), 0u);
+  EXPECT_EQ(strata::restoreRangeImageLayerShapes(back), 2u);
+  EXPECT_EQ(strata::restoreRangeImageLayerShapes(back), 0u);
   for (const char* layer : {kSigmaRangeLayer, kSigmaDirectionLayer}) {
     const auto& a = back.rangeImageOtherLayers.at(layer);
     const auto& b = obs->rangeImageOtherLayers.at(layer);

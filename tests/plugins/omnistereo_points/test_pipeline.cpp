@@ -4,6 +4,7 @@
 #include "range_scan_output.h"
 
 #include <strata/camera_models.h>
+#include <strata/mrpt_compat.h>
 
 #include <mrpt/io/CFileGZInputStream.h>
 #include <mrpt/obs/CObservation3DRangeScan.h>
@@ -104,7 +105,7 @@ TEST(OmniStereoPipeline, RangeScanSurvivesARawlog) {
           strata::decodePanorama(scan->cameraParams, strata::kCylindricalRangeImageName);
       ASSERT_TRUE(cam);
       ASSERT_EQ(scan->rangeImage.rows(), cam->height);
-      EXPECT_EQ(strata::omnistereo_points::restoreLayerShapes(*scan), 2u);
+      EXPECT_EQ(strata::restoreRangeImageLayerShapes(*scan), 2u);  // read with MRPT directly
       const auto& sr = scan->rangeImageOtherLayers.at("sigma_range");
       ASSERT_EQ(sr.rows(), cam->height);
       std::size_t points = 0;
@@ -118,6 +119,28 @@ TEST(OmniStereoPipeline, RangeScanSurvivesARawlog) {
     }
   }
   EXPECT_EQ(scans, 3u);
+  fs::remove_all(r.dir);
+}
+
+// A user's second pipeline maps the recorded points: rawlog_source repairs MRPT 2.5.8's layer
+// shapes on reading (strata/mrpt_compat.h), so voxel_map reads every sigma layer.
+TEST(OmniStereoPipeline, RecordedPointsMapFromTheRawlog) {
+  const RunOutcome r = runPipeline(
+      "remap", "", "mappers = log\n\n[log]\nplugin = rawlog_writer\nlabels = OMNI_POINTS\n");
+  ASSERT_EQ(r.exitCode, 0) << r.log;
+  const fs::path config = r.dir / "remap.ini";
+  std::ofstream(config) << "[pipeline]\nsources = log\nmappers = voxels\n"
+                        << "[log]\nplugin = rawlog_source\nfile = "
+                        << (r.dir / "run" / "log" / "frames.rawlog").string() << "\n"
+                        << "[voxels]\nplugin = voxel_map\nwrite_ot = false\n";
+  const fs::path out = r.dir / "remap";
+  const std::string cmd = std::string(STRATA_CLI) + " run " + config.string() + " -o " +
+                          out.string() + " > " + (r.dir / "remap.txt").string() + " 2>&1";
+  const int status = std::system(cmd.c_str());
+  ASSERT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << readFile(r.dir / "remap.txt");
+  const std::string json = readFile(out / "run.json");
+  EXPECT_EQ(reportNumber(json, "voxels", "frames"), 3) << json;
+  EXPECT_GT(reportNumber(json, "voxels", "obstacle_voxels"), 1000) << json;
   fs::remove_all(r.dir);
 }
 
