@@ -7,7 +7,7 @@
 // and ours with the paper's model (uncertainty volume, plugin defaults) for reference.
 // Prints time, ratio, classification agreement (unknown / free / undecided / obstacle over the
 // voxels known to either map) and memory per mapped voxel.
-//   bench_voxel_map [observations]
+//   bench_voxel_map [observations] [ours]   ("ours": only ours, five times, for profiling)
 #include "office_observations.h"
 #include "voxel_mapper.h"
 
@@ -22,6 +22,7 @@
 #include <cstdlib>
 #include <functional>
 #include <limits>
+#include <string>
 #include <unordered_map>
 
 using namespace strata::voxel_map;
@@ -67,6 +68,8 @@ double agreement(const ClassMap& a, const ClassMap& b, std::size_t* unionSize) {
 
 int main(int argc, char** argv) {
   const std::size_t count = argc > 1 ? std::strtoul(argv[1], nullptr, 10) : 100;
+  // `ours`: only our two integrations, repeated, for profiling (no anchors, no ratios)
+  const bool oursOnly = argc > 2 && std::string(argv[2]) == "ours";
   std::printf("voxel_map benchmark: %zu office observations, 5 cm voxels, single thread\n", count);
   const double tGen = now();
   const auto office =
@@ -95,6 +98,19 @@ int main(int argc, char** argv) {
   double t0 = now();
   for (const auto& c : clouds) ours.insertRays(c.rays, model);
   const double tOurs = now() - t0;
+
+  if (oursOnly) {
+    for (int rep = 0; rep < 5; ++rep) {
+      VoxelMapper m(mo), p(MapperOptions{});
+      const double a = now();
+      for (const auto& c : clouds) m.insertRays(c.rays, model);
+      const double b = now();
+      for (const auto& c : clouds) p.insertRays(c.rays, p.options().stereo);
+      std::printf("ours %.3f s (labelling %.3f, update %.3f), paper model %.3f s\n", b - a,
+                  m.stats().labelSeconds, m.stats().updateSeconds, now() - b);
+    }
+    return 0;
+  }
 
   // ---- OctoMap's own insertPointCloud ----
   octomap::OcTree tree(mo.labeling.voxel);

@@ -7,22 +7,167 @@
 #include <stdexcept>
 #include <string>
 
+#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
+#include <immintrin.h>
+#define STRATA_VM_AVX2 1
+#endif
+
 namespace strata::voxel_map {
 
 namespace {
+
+constexpr std::size_t kWalkChunk = 4096;  // walks queued before a flush (fits in L2)
+
+std::int32_t floorBlock(std::int32_t k) {
+  return k & ~(ObservationLabels::kBlock - 1);  // two's complement: floor to a multiple of 8
+}
+std::int32_t ceilBlock(std::int32_t k) { return floorBlock(k + ObservationLabels::kBlock - 1); }
+
+/// The scalar DDA loop of one queued walk (ObservationLabels::traverse()'s loop, ending on the
+/// end voxel's index instead of its key: the same test inside the box).
+void walkScalar(double tx, double ty, double tz, double dx, double dy, double dz, double len,
+                std::int64_t idx, std::int64_t end, std::int64_t mx, std::int64_t my,
+                std::int64_t mz, std::uint8_t* count) {
+  for (;;) {
+    if (tx < ty) {
+      if (tx < tz) {
+        idx += mx, tx += dx;
+      } else {
+        idx += mz, tz += dz;
+      }
+    } else if (ty < tz) {
+      idx += my, ty += dy;
+    } else {
+      idx += mz, tz += dz;
+    }
+    if (idx == end) break;
+    if (std::min(std::min(tx, ty), tz) > len) break;
+    std::uint8_t& c = count[idx];
+    c = static_cast<std::uint8_t>(c + (c != 255));
+  }
+}
+
+void walkScalar(const ObservationLabels::Walks& w, std::size_t i, std::uint8_t* count) {
+  walkScalar(w.tx[i], w.ty[i], w.tz[i], w.dx[i], w.dy[i], w.dz[i], w.len[i], w.idx[i], w.end[i],
+             w.mx[i], w.my[i], w.mz[i], count);
+}
+
+#ifdef STRATA_VM_AVX2
+bool hasAvx2() {
+  static const bool yes = __builtin_cpu_supports("avx2");
+  return yes;
+}
+
+/// The same walks four at a time: each lane runs walkScalar()'s steps with the same double
+/// additions and comparisons (blends instead of branches); a finished lane takes the next walk.
+__attribute__((target("avx2"))) void walkAvx2(const ObservationLabels::Walks& w,
+                                              std::uint8_t* count) {
+  const std::size_t n = w.size();
+  if (n < 4) {
+    for (std::size_t i = 0; i < n; ++i) walkScalar(w, i, count);
+    return;
+  }
+  alignas(32) double tx[4], ty[4], tz[4], dx[4], dy[4], dz[4], len[4];
+  alignas(32) std::int64_t idx[4], end[4], mx[4], my[4], mz[4];
+  auto fill = [&](int l, std::size_t i) {
+    tx[l] = w.tx[i], ty[l] = w.ty[i], tz[l] = w.tz[i];
+    dx[l] = w.dx[i], dy[l] = w.dy[i], dz[l] = w.dz[i], len[l] = w.len[i];
+    idx[l] = w.idx[i], end[l] = w.end[i], mx[l] = w.mx[i], my[l] = w.my[i], mz[l] = w.mz[i];
+  };
+  std::size_t next = 0;
+  for (int l = 0; l < 4; ++l) fill(l, next++);
+#define STRATA_VM_LOAD()                                                                 \
+  vtx = _mm256_load_pd(tx), vty = _mm256_load_pd(ty), vtz = _mm256_load_pd(tz),          \
+  vdx = _mm256_load_pd(dx), vdy = _mm256_load_pd(dy), vdz = _mm256_load_pd(dz),          \
+  vlen = _mm256_load_pd(len), vidx = _mm256_load_si256(reinterpret_cast<__m256i*>(idx)), \
+  vend = _mm256_load_si256(reinterpret_cast<__m256i*>(end)),                             \
+  vmx = _mm256_load_si256(reinterpret_cast<__m256i*>(mx)),                               \
+  vmy = _mm256_load_si256(reinterpret_cast<__m256i*>(my)),                               \
+  vmz = _mm256_load_si256(reinterpret_cast<__m256i*>(mz))
+  __m256d vtx, vty, vtz, vdx, vdy, vdz, vlen;
+  __m256i vidx, vend, vmx, vmy, vmz;
+  STRATA_VM_LOAD();
+  const __m256d ones = _mm256_castsi256_pd(_mm256_set1_epi64x(-1));
+  for (;;) {
+    const __m256d cxy = _mm256_cmp_pd(vtx, vty, _CMP_LT_OQ);
+    const __m256d cxz = _mm256_cmp_pd(vtx, vtz, _CMP_LT_OQ);
+    const __m256d cyz = _mm256_cmp_pd(vty, vtz, _CMP_LT_OQ);
+    const __m256d sx = _mm256_and_pd(cxy, cxz);     // tx < ty && tx < tz
+    const __m256d sy = _mm256_andnot_pd(cxy, cyz);  // !(tx < ty) && ty < tz
+    const __m256d sz = _mm256_andnot_pd(_mm256_or_pd(sx, sy), ones);
+    vtx = _mm256_blendv_pd(vtx, _mm256_add_pd(vtx, vdx), sx);
+    vty = _mm256_blendv_pd(vty, _mm256_add_pd(vty, vdy), sy);
+    vtz = _mm256_blendv_pd(vtz, _mm256_add_pd(vtz, vdz), sz);
+    const __m256i mv =
+        _mm256_or_si256(_mm256_or_si256(_mm256_and_si256(vmx, _mm256_castpd_si256(sx)),
+                                        _mm256_and_si256(vmy, _mm256_castpd_si256(sy))),
+                        _mm256_and_si256(vmz, _mm256_castpd_si256(sz)));
+    vidx = _mm256_add_epi64(vidx, mv);
+    const __m256d atEnd = _mm256_castsi256_pd(_mm256_cmpeq_epi64(vidx, vend));
+    const __m256d tMin = _mm256_min_pd(_mm256_min_pd(vtx, vty), vtz);
+    const __m256d beyond = _mm256_cmp_pd(tMin, vlen, _CMP_GT_OQ);
+    const int done = _mm256_movemask_pd(_mm256_or_pd(atEnd, beyond));
+    _mm256_store_si256(reinterpret_cast<__m256i*>(idx), vidx);
+    if (done == 0) {
+      for (int l = 0; l < 4; ++l) {
+        std::uint8_t& c = count[idx[l]];
+        c = static_cast<std::uint8_t>(c + (c != 255));
+      }
+      continue;
+    }
+    _mm256_store_pd(tx, vtx), _mm256_store_pd(ty, vty), _mm256_store_pd(tz, vtz);
+    bool exhausted = false;
+    int walking = 0;  // lanes holding an unfinished walk (stepped or freshly filled)
+    for (int l = 0; l < 4; ++l) {
+      if (done & (1 << l)) {
+        if (next < n) {
+          fill(l, next++);
+          walking |= 1 << l;
+        } else {
+          exhausted = true;
+        }
+      } else {
+        std::uint8_t& c = count[idx[l]];
+        c = static_cast<std::uint8_t>(c + (c != 255));
+        walking |= 1 << l;
+      }
+    }
+    if (exhausted) {  // the queue is empty: finish the other lanes one by one
+      for (int l = 0; l < 4; ++l)
+        if (walking & (1 << l))
+          walkScalar(tx[l], ty[l], tz[l], dx[l], dy[l], dz[l], len[l], idx[l], end[l], mx[l], my[l],
+                     mz[l], count);
+      return;
+    }
+    STRATA_VM_LOAD();
+  }
+#undef STRATA_VM_LOAD
+}
+#endif
 
 Vec3f along(const Vec3f& o, const Vec3f& d, float t) {
   return {o.x + t * d.x, o.y + t * d.y, o.z + t * d.z};
 }
 Vec3f plus(const Vec3f& a, const Vec3f& b) { return {a.x + b.x, a.y + b.y, a.z + b.z}; }
 
+}  // namespace
+
 /// One ray broken into its free part [origin, freeEnd) and occupied part [occBegin, occEnd]
 /// (Fig. 3), with the lateral half-size of the uncertainty volume.
-struct Parts {
+struct ObservationLabels::RayParts {
   Vec3f freeEnd, occBegin, occEnd, u, v;
   bool free = false, occupied = false;
   float lateral = 0;
 };
+
+ObservationLabels::ObservationLabels() = default;
+ObservationLabels::~ObservationLabels() = default;
+ObservationLabels::ObservationLabels(ObservationLabels&&) noexcept = default;
+ObservationLabels& ObservationLabels::operator=(ObservationLabels&&) noexcept = default;
+
+namespace {
+
+using Parts = ObservationLabels::RayParts;
 
 Parts split(const MeasuredRay& r, double k, double voxel) {
   Parts p;
@@ -60,25 +205,37 @@ Parts split(const MeasuredRay& r, double k, double voxel) {
 
 }  // namespace
 
+void ObservationLabels::Walks::clear() {
+  for (auto* v : {&tx, &ty, &tz, &dx, &dy, &dz, &len}) v->clear();
+  for (auto* v : {&idx, &end, &mx, &my, &mz}) v->clear();
+}
+
+bool ObservationLabels::vectorized() const {
+#ifdef STRATA_VM_AVX2
+  return !reference_ && hasAvx2();
+#else
+  return false;
+#endif
+}
+
 void ObservationLabels::label(const std::vector<MeasuredRay>& rays, const LabelingOptions& options,
                               std::size_t maxScratchVoxels) {
   res_ = options.voxel;
   inv_ = 1.0 / res_;
   counts_ = {};
   counts_.rays = rays.size();
-  std::vector<Parts> parts;
-  parts.reserve(rays.size());
-  std::int32_t lo[3] = {std::numeric_limits<std::int32_t>::max(),
-                        std::numeric_limits<std::int32_t>::max(),
-                        std::numeric_limits<std::int32_t>::max()};
-  std::int32_t hi[3] = {std::numeric_limits<std::int32_t>::min(),
-                        std::numeric_limits<std::int32_t>::min(),
-                        std::numeric_limits<std::int32_t>::min()};
+  std::vector<RayParts>& parts = parts_;
+  parts.clear();
+  // the box from the extreme coordinates (keyOf is monotonic: the same keys as per point)
+  float lo[3] = {std::numeric_limits<float>::max(), std::numeric_limits<float>::max(),
+                 std::numeric_limits<float>::max()};
+  float hi[3] = {std::numeric_limits<float>::lowest(), std::numeric_limits<float>::lowest(),
+                 std::numeric_limits<float>::lowest()};
   auto grow = [&](const Vec3f& p, float pad) {
     const float c[3] = {p.x, p.y, p.z};
     for (int i = 0; i < 3; ++i) {
-      lo[i] = std::min(lo[i], keyOf(c[i] - pad, inv_));
-      hi[i] = std::max(hi[i], keyOf(c[i] + pad, inv_));
+      lo[i] = std::min(lo[i], c[i] - pad);
+      hi[i] = std::max(hi[i], c[i] + pad);
     }
   };
   for (const auto& r : rays) {
@@ -94,12 +251,15 @@ void ObservationLabels::label(const std::vector<MeasuredRay>& rays, const Labeli
   if (rays.empty()) {
     n_ = {0, 0, 0};
     labels_.clear();
+    dirty_.clear();
     return;
   }
+  // at least one voxel of margin (a walk may overshoot an axis by one voxel through rounding),
+  // aligned to the store's blocks
   double total = 1;
   for (int i = 0; i < 3; ++i) {
-    k0_[i] = lo[i] - 1;
-    n_[i] = hi[i] - lo[i] + 3;
+    k0_[i] = floorBlock(keyOf(lo[i], inv_) - 1);
+    n_[i] = ceilBlock(keyOf(hi[i], inv_) + 2) - k0_[i];
     total *= n_[i];
   }
   if (total > static_cast<double>(maxScratchVoxels))
@@ -110,61 +270,157 @@ void ObservationLabels::label(const std::vector<MeasuredRay>& rays, const Labeli
   occ_.assign(labels_.size(), 0);
   free_.assign(labels_.size(), 0);
 
+  const bool fast = vectorized();
+  freeWalks_.clear();
+  occWalks_.clear();
+  auto walk = [&](const Vec3f& from, const Vec3f& to, std::uint8_t label, bool includeEnd) {
+    if (!fast) return traverse(from, to, label, includeEnd);
+    Walks& w = label == kOccupied ? occWalks_ : freeWalks_;
+    prepare(from, to, label, includeEnd, w);
+    if (w.size() >= kWalkChunk) flush(w, (label == kOccupied ? occ_ : free_).data());
+  };
   for (std::size_t i = 0; i < rays.size(); ++i) {
     const MeasuredRay& r = rays[i];
     const Parts& p = parts[i];
-    if (p.free) traverse(r.origin, p.freeEnd, kFree, false);
+    if (p.free) walk(r.origin, p.freeEnd, kFree, false);
     if (!p.occupied) continue;
-    traverse(p.occBegin, p.occEnd, kOccupied, true);
+    walk(p.occBegin, p.occEnd, kOccupied, true);
     if (p.lateral > 0) {
       const float l = p.lateral;
       const Vec3f offs[4] = {{l * p.u.x, l * p.u.y, l * p.u.z},
                              {-l * p.u.x, -l * p.u.y, -l * p.u.z},
                              {l * p.v.x, l * p.v.y, l * p.v.z},
                              {-l * p.v.x, -l * p.v.y, -l * p.v.z}};
-      for (const auto& o : offs) traverse(plus(p.occBegin, o), plus(p.occEnd, o), kOccupied, true);
+      for (const auto& o : offs) walk(plus(p.occBegin, o), plus(p.occEnd, o), kOccupied, true);
     }
   }
+  flush(freeWalks_, free_.data());
+  flush(occWalks_, occ_.data());
+
+  // labels from the counts (the occupied_fraction rule) by a table of every count pair, 8 voxels
+  // at a time, noting the blocks holding labels
   const double f = options.occupiedFraction;
-  const std::size_t n = labels_.size();
-  std::size_t i = 0;
-  for (; i < n; ++i) {
-    if ((i & 7) == 0 && i + 8 <= n) {  // skip untouched runs a word at a time
-      std::uint64_t a, b;
-      std::memcpy(&a, occ_.data() + i, 8);
-      std::memcpy(&b, free_.data() + i, 8);
-      if ((a | b) == 0) {
-        std::memset(labels_.data() + i, kNoLabel, 8);
-        i += 7;
-        continue;
+  if (f != ruleFraction_) {
+    rule_.resize(1u << 16);
+    for (unsigned occ = 0; occ < 256; ++occ)
+      for (unsigned fre = 0; fre < 256; ++fre) {
+        const bool occupied = occ > 0 && occ >= f * (occ + fre);
+        rule_[occ << 8 | fre] = occ + fre == 0 ? kNoLabel : (occupied ? kOccupied : kFree);
+      }
+    ruleFraction_ = f;
+  }
+  std::size_t histogram[3] = {0, 0, 0};
+  const int bx = n_[0] / kBlock, by = n_[1] / kBlock, bz = n_[2] / kBlock;
+  dirty_.assign(static_cast<std::size_t>(bx) * by * bz, 0);
+  for (int z = 0; z < n_[2]; ++z)
+    for (int y = 0; y < n_[1]; ++y) {
+      const std::size_t row = (static_cast<std::size_t>(z) * n_[1] + y) * n_[0];
+      std::uint8_t* dirty =
+          dirty_.data() + (static_cast<std::size_t>(z / kBlock) * by + y / kBlock) * bx;
+      for (int b = 0; b < bx; ++b) {
+        const std::size_t i0 = row + static_cast<std::size_t>(b) * kBlock;
+        std::uint64_t a, c;
+        std::memcpy(&a, occ_.data() + i0, 8);
+        std::memcpy(&c, free_.data() + i0, 8);
+        if ((a | c) == 0) {
+          std::memset(labels_.data() + i0, kNoLabel, 8);
+          continue;
+        }
+        dirty[b] = 1;
+        for (std::size_t i = i0; i < i0 + kBlock; ++i) {
+          const std::uint8_t l = rule_[static_cast<unsigned>(occ_[i]) << 8 | free_[i]];
+          labels_[i] = l;
+          ++histogram[l];
+        }
       }
     }
-    const unsigned occ = occ_[i], fre = free_[i];
-    if (occ + fre == 0) {
-      labels_[i] = kNoLabel;
-      continue;
-    }
-    const bool occupied = occ > 0 && occ >= f * (occ + fre);
-    labels_[i] = occupied ? kOccupied : kFree;
-    counts_.occupiedVoxels += occupied;
-    counts_.freeVoxels += !occupied;
-  }
+  counts_.freeVoxels = histogram[kFree];
+  counts_.occupiedVoxels = histogram[kOccupied];
 }
 
-// The DDA of octomap::OcTreeBaseImpl::computeRayKeys (Amanatides & Woo), with its float
-// direction and double step bookkeeping, marking voxels from the one containing `from` up to
-// (excluding) the one containing `to`; `includeEnd` also marks that one.
-void ObservationLabels::traverse(const Vec3f& from, const Vec3f& to, std::uint8_t label,
-                                 bool includeEnd) {
+void ObservationLabels::flush(Walks& w, std::uint8_t* count) {
+  if (w.size() == 0) return;
+#ifdef STRATA_VM_AVX2
+  if (hasAvx2()) {
+    walkAvx2(w, count);
+    w.clear();
+    return;
+  }
+#endif
+  for (std::size_t i = 0; i < w.size(); ++i) walkScalar(w, i, count);
+  w.clear();
+}
+
+namespace {
+
+/// The start of a DDA walk as octomap::OcTreeBaseImpl::computeRayKeys sets it up (float
+/// direction, double step bookkeeping), keys relative to nothing: the caller indexes them.
+struct WalkStart {
+  std::int32_t k[3], ke[3];
+  bool single = false;  ///< from and to in the same voxel
+  int step[3];
+  double tMax[3], tDelta[3];
+  double length;
+};
+
+WalkStart startWalk(const Vec3f& from, const Vec3f& to, double res, double inv) {
+  WalkStart s;
   const float o[3] = {from.x, from.y, from.z};
   const float e[3] = {to.x, to.y, to.z};
-  std::int32_t k[3], ke[3];
   for (int i = 0; i < 3; ++i) {
-    k[i] = keyOf(o[i], inv_);
-    ke[i] = keyOf(e[i], inv_);
+    s.k[i] = keyOf(o[i], inv);
+    s.ke[i] = keyOf(e[i], inv);
   }
+  s.single = s.k[0] == s.ke[0] && s.k[1] == s.ke[1] && s.k[2] == s.ke[2];
+  if (s.single) return s;
+  float d[3] = {e[0] - o[0], e[1] - o[1], e[2] - o[2]};
+  const float length =
+      static_cast<float>(std::sqrt(static_cast<double>(d[0] * d[0] + d[1] * d[1] + d[2] * d[2])));
+  for (float& c : d) c /= length;
+  s.length = length;
+  for (int i = 0; i < 3; ++i) {
+    s.step[i] = d[i] > 0.0f ? 1 : (d[i] < 0.0f ? -1 : 0);
+    if (s.step[i] != 0) {
+      double border = (static_cast<double>(s.k[i]) + 0.5) * res;
+      border += static_cast<float>(s.step[i] * res * 0.5);
+      s.tMax[i] = (border - o[i]) / d[i];
+      s.tDelta[i] = res / std::fabs(d[i]);
+    } else {
+      s.tMax[i] = s.tDelta[i] = std::numeric_limits<double>::max();
+    }
+  }
+  return s;
+}
+
+}  // namespace
+
+void ObservationLabels::prepare(const Vec3f& from, const Vec3f& to, std::uint8_t label,
+                                bool includeEnd, Walks& w) {
+  const WalkStart s = startWalk(from, to, res_, inv_);
+  if (includeEnd) mark(indexOf(s.ke), label);  // the counts do not depend on the order
+  if (s.single) return;
+  const std::size_t idx = indexOf(s.k);
+  mark(idx, label);
+  const std::int64_t stride[3] = {1, n_[0], static_cast<std::int64_t>(n_[0]) * n_[1]};
+  w.tx.push_back(s.tMax[0]), w.ty.push_back(s.tMax[1]), w.tz.push_back(s.tMax[2]);
+  w.dx.push_back(s.tDelta[0]), w.dy.push_back(s.tDelta[1]), w.dz.push_back(s.tDelta[2]);
+  w.len.push_back(s.length);
+  w.idx.push_back(static_cast<std::int64_t>(idx));
+  w.end.push_back(static_cast<std::int64_t>(indexOf(s.ke)));
+  w.mx.push_back(s.step[0] * stride[0]);
+  w.my.push_back(s.step[1] * stride[1]);
+  w.mz.push_back(s.step[2] * stride[2]);
+}
+
+// The reference: the DDA of octomap::OcTreeBaseImpl::computeRayKeys (Amanatides & Woo), with
+// its float direction and double step bookkeeping, marking voxels from the one containing
+// `from` up to (excluding) the one containing `to`; `includeEnd` also marks that one.
+void ObservationLabels::traverse(const Vec3f& from, const Vec3f& to, std::uint8_t label,
+                                 bool includeEnd) {
+  const WalkStart s = startWalk(from, to, res_, inv_);
+  const std::int32_t* ke = s.ke;
   const std::size_t endIndex = indexOf(ke);
-  if (k[0] == ke[0] && k[1] == ke[1] && k[2] == ke[2]) {
+  if (s.single) {
     if (includeEnd) mark(endIndex, label);
     return;
   }
@@ -172,40 +428,22 @@ void ObservationLabels::traverse(const Vec3f& from, const Vec3f& to, std::uint8_
   auto bump = [count](std::size_t i) {
     count[i] = static_cast<std::uint8_t>(count[i] + (count[i] != 255));
   };
-  std::size_t idx = indexOf(k);
+  std::size_t idx = indexOf(s.k);
   bump(idx);
-  float d[3] = {e[0] - o[0], e[1] - o[1], e[2] - o[2]};
-  const float length =
-      static_cast<float>(std::sqrt(static_cast<double>(d[0] * d[0] + d[1] * d[1] + d[2] * d[2])));
-  for (float& c : d) c /= length;
   const std::ptrdiff_t stride[3] = {1, n_[0], static_cast<std::ptrdiff_t>(n_[0]) * n_[1]};
-  int step[3];
-  std::ptrdiff_t move[3];
-  double tMax[3], tDelta[3];
-  for (int i = 0; i < 3; ++i) {
-    step[i] = d[i] > 0.0f ? 1 : (d[i] < 0.0f ? -1 : 0);
-    move[i] = step[i] * stride[i];
-    if (step[i] != 0) {
-      double border = (static_cast<double>(k[i]) + 0.5) * res_;
-      border += static_cast<float>(step[i] * res_ * 0.5);
-      tMax[i] = (border - o[i]) / d[i];
-      tDelta[i] = res_ / std::fabs(d[i]);
-    } else {
-      tMax[i] = tDelta[i] = std::numeric_limits<double>::max();
-    }
-  }
   // Scalars in registers: stores through the byte pointer may alias anything in memory, so
   // nothing the loop reads lives there. After `remaining` steps the walk reaches the end voxel
   // unless rounding made it overshoot an axis; then, as in OctoMap, only the length stops it.
-  double tx = tMax[0], ty = tMax[1], tz = tMax[2];
-  const double dx = tDelta[0], dy = tDelta[1], dz = tDelta[2];
-  const std::ptrdiff_t mx = move[0], my = move[1], mz = move[2];
-  const int sx = step[0], sy = step[1], sz = step[2];
-  int kx = k[0], ky = k[1], kz = k[2];
+  double tx = s.tMax[0], ty = s.tMax[1], tz = s.tMax[2];
+  const double dx = s.tDelta[0], dy = s.tDelta[1], dz = s.tDelta[2];
+  const std::ptrdiff_t mx = s.step[0] * stride[0], my = s.step[1] * stride[1],
+                       mz = s.step[2] * stride[2];
+  const int sx = s.step[0], sy = s.step[1], sz = s.step[2];
+  int kx = s.k[0], ky = s.k[1], kz = s.k[2];
   long remaining = std::labs(static_cast<long>(ke[0]) - kx) +
                    std::labs(static_cast<long>(ke[1]) - ky) +
                    std::labs(static_cast<long>(ke[2]) - kz);
-  const double len = length;
+  const double len = s.length;
   for (;;) {
     if (tx < ty) {
       if (tx < tz) {

@@ -13,6 +13,12 @@
 /// Rays are traversed like octomap::OcTree::computeRayKeys (Amanatides & Woo), in the same
 /// float arithmetic, so a point model (no uncertainty volume) labels exactly the voxels
 /// OcTree::insertPointCloud updates.
+///
+/// Speed (the labels do not depend on it): the rays' DDA walks run four at a time in AVX2
+/// lanes (the same double additions and comparisons as the scalar walk, so bit-identical; the
+/// scalar walk is the reference and the fallback without AVX2, `setReference(true)` forces
+/// it), and the scratch box is aligned to the store's 8 x 8 x 8 blocks so that a consumer visits
+/// only the blocks holding labels (`forEachBlock`).
 #pragma once
 
 #include <array>
@@ -61,6 +67,11 @@ struct LabelCounts {
 /// The labels of one observation over a dense scratch box around it (reused between calls).
 class ObservationLabels {
  public:
+  ObservationLabels();
+  ~ObservationLabels();
+  ObservationLabels(ObservationLabels&&) noexcept;
+  ObservationLabels& operator=(ObservationLabels&&) noexcept;
+
   /// Label every voxel the rays cross (replacing the previous observation's labels).
   /// Throws std::invalid_argument when the rays span more than `maxScratchVoxels`.
   void label(const std::vector<MeasuredRay>& rays, const LabelingOptions& options,
@@ -77,6 +88,21 @@ class ObservationLabels {
           if (row[x]) f(VoxelKey{k0_[0] + x, k0_[1] + y, k0_[2] + z}, static_cast<Label>(row[x]));
       }
   }
+  /// The 8 x 8 x 8 blocks of the box holding at least one label (blocks aligned to multiples
+  /// of 8 in every key): f(blockOrigin, const uint8_t* labels, rowStride, sliceStride) where the
+  /// label of voxel blockOrigin + (x, y, z) is labels[x + y * rowStride + z * sliceStride].
+  template <class F>
+  void forEachBlock(F&& f) const {
+    const std::size_t row = static_cast<std::size_t>(n_[0]);
+    const std::size_t slice = row * n_[1];
+    const int bx = n_[0] / kBlock, by = n_[1] / kBlock, bz = n_[2] / kBlock;
+    for (int z = 0; z < bz; ++z)
+      for (int y = 0; y < by; ++y)
+        for (int x = 0; x < bx; ++x)
+          if (dirty_[(static_cast<std::size_t>(z) * by + y) * bx + x])
+            f(VoxelKey{k0_[0] + kBlock * x, k0_[1] + kBlock * y, k0_[2] + kBlock * z},
+              labels_.data() + kBlock * (x + y * row + z * slice), row, slice);
+  }
   /// Rows of the box: f(firstKeyOfRow, const uint8_t* labels, count); for fast consumers.
   template <class F>
   void forEachRow(F&& f) const {
@@ -88,11 +114,31 @@ class ObservationLabels {
   const LabelCounts& counts() const { return counts_; }
   /// Bytes held by the scratch box.
   std::size_t scratchBytes() const {
-    return labels_.capacity() + occ_.capacity() + free_.capacity();
+    return labels_.capacity() + occ_.capacity() + free_.capacity() + dirty_.capacity();
   }
+  /// true: walk every ray with the scalar reference DDA (for tests; same labels).
+  void setReference(bool reference) { reference_ = reference; }
+  /// Whether label() uses the AVX2 walk (the CPU has AVX2 and setReference(false)).
+  bool vectorized() const;
+
+  static constexpr int kBlock = 8;  ///< box alignment (the own store's block side)
+
+  /// Prepared DDA walks of one kind (free or occupied), structure of arrays for the lanes.
+  struct Walks {
+    std::vector<double> tx, ty, tz, dx, dy, dz, len;
+    std::vector<std::int64_t> idx, end, mx, my, mz;
+    std::size_t size() const { return idx.size(); }
+    void clear();
+  };
+  struct RayParts;  ///< one ray split into its parts (labeling.cpp)
 
  private:
   void traverse(const Vec3f& from, const Vec3f& to, std::uint8_t label, bool includeEnd);
+  /// The set-up of traverse(): marks the first (and with includeEnd the last) voxel and queues
+  /// the remaining walk in `walks`.
+  void prepare(const Vec3f& from, const Vec3f& to, std::uint8_t label, bool includeEnd,
+               Walks& walks);
+  void flush(Walks& walks, std::uint8_t* count);
   std::size_t indexOf(const std::int32_t k[3]) const {
     return (static_cast<std::size_t>(k[2] - k0_[2]) * n_[1] + (k[1] - k0_[1])) * n_[0] +
            (k[0] - k0_[0]);
@@ -105,12 +151,23 @@ class ObservationLabels {
   double res_ = 0.05, inv_ = 20;
   std::array<std::int32_t, 3> k0_{}, n_{};
   std::vector<std::uint8_t> labels_, occ_, free_;  ///< labels; rays per voxel (saturating)
+  std::vector<std::uint8_t> dirty_;                ///< per 8^3 block of the box: any label
+  Walks freeWalks_, occWalks_;
+  std::vector<RayParts> parts_;     ///< per ray of the observation (kept to reuse the memory)
+  std::vector<std::uint8_t> rule_;  ///< label of (occupied count << 8 | free count)
+  double ruleFraction_ = -1;        ///< occupiedFraction rule_ was made for
+  bool reference_ = false;
   LabelCounts counts_;
 };
 
 /// OctoMap's coordToKey without the offset: floor(c / r), computed as floor(c * (1 / r)).
+/// (Truncation and a correction instead of std::floor, which is a library call on baseline
+/// x86-64; the same value for every finite argument.)
 inline std::int32_t keyOf(double c, double inverseVoxel) {
-  return static_cast<std::int32_t>(std::floor(inverseVoxel * c));
+  const double v = inverseVoxel * c;
+  if (!(std::fabs(v) < 1e18)) return static_cast<std::int32_t>(std::floor(v));
+  const auto t = static_cast<std::int64_t>(v);
+  return static_cast<std::int32_t>(t - (v < static_cast<double>(t)));
 }
 
 }  // namespace strata::voxel_map

@@ -49,40 +49,27 @@ class BlockStore final : public VoxelStore {
   const char* name() const override { return "own"; }
 
   void integrate(const ObservationLabels& labels, float occ, float fre) override {
+    static_assert(ObservationLabels::kBlock == kBlockSide, "the box is aligned to our blocks");
     const float delta[3] = {0.0f, fre, occ};
-    std::uint64_t cachedKey = std::numeric_limits<std::uint64_t>::max();
-    float* block = nullptr;
-    labels.forEachRow([&](const VoxelKey& first, const std::uint8_t* row, int n) {
-      const std::int32_t by = blockOf(first.y), bz = blockOf(first.z);
-      const int yz =
-          ((first.z - (bz << kBlockBits)) * kBlockSide + (first.y - (by << kBlockBits))) *
-          kBlockSide;
-      int x = 0;
-      while (x < n) {
-        // skip empty runs 8 bytes at a time
-        if (x + 8 <= n) {
+    // one hash look-up per 8^3 block holding labels; 8 labels of a block row at a time
+    labels.forEachBlock([&](const VoxelKey& origin, const std::uint8_t* labels, std::size_t row,
+                            std::size_t slice) {
+      float* block = nullptr;
+      for (int z = 0; z < kBlockSide; ++z)
+        for (int y = 0; y < kBlockSide; ++y) {
+          const std::uint8_t* l = labels + z * slice + y * row;
           std::uint64_t word;
-          std::memcpy(&word, row + x, 8);
-          if (word == 0) {
-            x += 8;
-            continue;
+          std::memcpy(&word, l, 8);
+          if (word == 0) continue;
+          if (!block)
+            block = blockAt(packBlock(blockOf(origin.x), blockOf(origin.y), blockOf(origin.z)));
+          float* v = block + (z * kBlockSide + y) * kBlockSide;
+          for (int x = 0; x < kBlockSide; ++x) {
+            if (!l[x]) continue;
+            if (std::isnan(v[x])) ++known_;
+            v[x] = clamp_.apply(v[x], delta[l[x]]);
           }
         }
-        const std::uint8_t l = row[x];
-        if (l) {
-          const std::int32_t kx = first.x + x;
-          const std::int32_t bx = blockOf(kx);
-          const std::uint64_t key = packBlock(bx, by, bz);
-          if (key != cachedKey) {
-            block = blockAt(key);
-            cachedKey = key;
-          }
-          float& v = block[yz + (kx - (bx << kBlockBits))];
-          if (std::isnan(v)) ++known_;
-          v = clamp_.apply(v, delta[l]);
-        }
-        ++x;
-      }
     });
   }
 

@@ -25,6 +25,7 @@
 #include <map>
 #include <set>
 #include <tuple>
+#include <vector>
 
 using namespace strata::voxel_map;
 
@@ -266,4 +267,34 @@ TEST(Office, BothBackendsBuildTheSameMap) {
               secs, octSecs, octSecs / secs, static_cast<double>(same) / total, total);
   EXPECT_EQ(same, total);
   EXPECT_GT(total, 400000u);
+}
+
+TEST(Office, VectorWalksLabelLikeTheReferenceWalk) {
+  // every observation's labels (stereo with the plugin defaults and with OctoMap's point model,
+  // the LRF) from the AVX2 walks against the scalar reference walk, bit for bit
+  const auto& d = office();
+  ObservationLabels fast, reference;
+  reference.setReference(true);
+  LabelingOptions paper, point;
+  point.occupiedSigmas = 0;
+  point.occupiedFraction = 0;
+  std::size_t labelled = 0;
+  for (std::size_t i = 0; i < d.frames.size(); i += 4) {
+    const auto& f = d.frames[i];
+    RayCounts c;
+    const auto stereo = stereoRays(*f.stereo, f.robot, RayOptions{}, c);
+    const auto lrf = lrfRays(*f.lrf, f.robot, RayOptions{}, c);
+    for (const auto* rays : {&stereo, &lrf})
+      for (const auto* opt : {&paper, &point}) {
+        fast.label(*rays, *opt);
+        reference.label(*rays, *opt);
+        std::vector<std::tuple<int, int, int, int>> a, b;
+        fast.forEach([&](const VoxelKey& k, Label v) { a.emplace_back(k.x, k.y, k.z, int(v)); });
+        reference.forEach(
+            [&](const VoxelKey& k, Label v) { b.emplace_back(k.x, k.y, k.z, int(v)); });
+        ASSERT_EQ(a, b) << "frame " << i;
+        labelled += a.size();
+      }
+  }
+  EXPECT_GT(labelled, 5000000u);
 }

@@ -24,6 +24,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <map>
 #include <random>
@@ -201,6 +202,61 @@ TEST(Labeling, RayKeysAreOctomapsComputeRayKeys) {
     compared += ours.size();
   }
   EXPECT_GT(compared, 10000u);
+}
+
+TEST(Labeling, VectorWalksGiveTheReferenceLabelsBitForBit) {
+  // observations of many rays from one origin, as the stereo gives them: random ends, ends on
+  // voxel faces and axis-parallel rays (ties in the DDA), no-return rays, range and direction
+  // sigmas; the AVX2 walks against the scalar reference walk, every label and count
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<float> u(-3.0f, 3.0f), s(0.0f, 0.12f), a(0.0f, 0.01f);
+  std::uniform_int_distribution<int> grid(-60, 60), kind(0, 9);
+  ObservationLabels fast, reference;
+  reference.setReference(true);
+  EXPECT_FALSE(reference.vectorized());
+  std::printf("vectorized walks on this CPU: %s\n", fast.vectorized() ? "yes" : "no");
+  std::size_t labelled = 0, compared = 0;
+  const double sigmas[3] = {0, 0.5, 1}, fractions[3] = {0, 0.6, 1};
+  for (int obs = 0; obs < 9; ++obs) {
+    LabelingOptions opt;
+    opt.occupiedSigmas = sigmas[obs % 3];
+    opt.occupiedFraction = fractions[obs / 3];
+    const Vec3f o{0.05f * grid(rng) / 10 + u(rng) * 0.01f, u(rng) * 0.1f, 1.3f};
+    std::vector<MeasuredRay> rays;
+    for (int i = 0; i < 6000; ++i) {
+      Vec3f e{u(rng), u(rng), u(rng) * 0.5f + 1.2f};
+      const int k = kind(rng);
+      if (k == 0) e = {0.05f * grid(rng), 0.05f * grid(rng), 0.05f * (grid(rng) / 3 + 26)};
+      if (k == 1) e = {o.x, o.y, e.z};          // vertical
+      if (k == 2) e = {e.x, o.y, o.z};          // along x
+      if (k == 3) e = {o.x + 1e-4f, e.y, o.z};  // nearly along y
+      MeasuredRay r{o, e, s(rng), a(rng), kind(rng) != 0};
+      rays.push_back(r);
+    }
+    fast.label(rays, opt);
+    reference.label(rays, opt);
+    std::vector<std::tuple<int, int, int, int>> lf, lr;
+    fast.forEach([&](const VoxelKey& k, Label v) { lf.emplace_back(k.x, k.y, k.z, int(v)); });
+    reference.forEach([&](const VoxelKey& k, Label v) { lr.emplace_back(k.x, k.y, k.z, int(v)); });
+    ASSERT_EQ(lf, lr) << "observation " << obs;
+    EXPECT_EQ(fast.counts().freeVoxels, reference.counts().freeVoxels);
+    EXPECT_EQ(fast.counts().occupiedVoxels, reference.counts().occupiedVoxels);
+    EXPECT_EQ(fast.counts().freeVoxels + fast.counts().occupiedVoxels, lf.size());
+    // forEachBlock visits the same labels
+    std::size_t viaBlocks = 0;
+    fast.forEachBlock(
+        [&](const VoxelKey& b, const std::uint8_t* l, std::size_t row, std::size_t slice) {
+          EXPECT_EQ(b.x % 8, 0);
+          for (int z = 0; z < 8; ++z)
+            for (int y = 0; y < 8; ++y)
+              for (int x = 0; x < 8; ++x) viaBlocks += l[x + y * row + z * slice] != 0;
+        });
+    EXPECT_EQ(viaBlocks, lf.size());
+    labelled += lf.size();
+    compared += rays.size();
+  }
+  EXPECT_GT(labelled, 500000u);
+  EXPECT_EQ(compared, 54000u);
 }
 
 TEST(Backends, OwnAndOctomapHoldTheSameLogOdds) {
