@@ -32,7 +32,9 @@ ContourResult computeContours(const mrpt::maps::COccupancyGridMap2D& lrf,
       const cv::Point q = toPixel(r, p);
       if (px.empty() || px.back() != q) px.push_back(q);
     }
-    if (!px.empty()) res.initial.push_back(px);
+    for (auto& piece : splitAtFreeSpaceGaps(px, freeSpaceDistance(res.maps.freeSpace),
+                                            io.gapFreeFraction, io.gapClearance / r.cell))
+      res.initial.push_back(std::move(piece));
   }
   ActiveContours acm(res.maps, o.acm);
   acm.setAll(res.initial);

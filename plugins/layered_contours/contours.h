@@ -26,7 +26,7 @@ struct ContourOptions {
 /// metres) extruded over the layer's height band [zMin, zMax) above the floor.
 struct PlaneSegment {
   int layer = 0;
-  int chain = 0;  ///< 0 = left of the route, 1 = right
+  int chain = 0;  ///< contour of the layer (left chain's pieces first, then the right one's)
   int index = 0;  ///< segment index within the chain
   Point2 p0, p1;
   double zMin = 0, zMax = 0;

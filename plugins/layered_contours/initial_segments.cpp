@@ -1,5 +1,6 @@
 #include "initial_segments.h"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -111,6 +112,38 @@ std::array<Chain, 2> detectInitialSegments(const cv::Mat& free, const Raster& ra
     search((n - 2) * o.interval, (n - 1) * o.interval, false);
   if (o.searchTail) search((n - 2) * o.interval + (n > 2 ? o.step : 0.0), length, true);
   return chains;
+}
+
+std::vector<std::vector<cv::Point>> splitAtFreeSpaceGaps(const std::vector<cv::Point>& chain,
+                                                         const cv::Mat& freeDistance,
+                                                         double maxFreeFraction,
+                                                         double clearancePx) {
+  std::vector<std::vector<cv::Point>> out;
+  std::vector<cv::Point> piece;
+  auto flush = [&] {
+    if (piece.size() >= 2) out.push_back(piece);
+    piece.clear();
+  };
+  auto deepFree = [&](double x, double y) {
+    const int c = static_cast<int>(std::lround(x)), r = static_cast<int>(std::lround(y));
+    if (r < 0 || c < 0 || r >= freeDistance.rows || c >= freeDistance.cols) return false;
+    return freeDistance.at<float>(r, c) > clearancePx;
+  };
+  for (std::size_t i = 0; i < chain.size(); ++i) {
+    if (i > 0 && maxFreeFraction < 1) {
+      const cv::Point a = chain[i - 1], b = chain[i];
+      const int n = std::max(1, static_cast<int>(std::ceil(std::hypot(b.x - a.x, b.y - a.y))));
+      int deep = 0;
+      for (int k = 0; k <= n; ++k) {
+        const double t = static_cast<double>(k) / n;
+        deep += deepFree(a.x + t * (b.x - a.x), a.y + t * (b.y - a.y));
+      }
+      if (deep > maxFreeFraction * (n + 1)) flush();
+    }
+    piece.push_back(chain[i]);
+  }
+  flush();
+  return out;
 }
 
 }  // namespace strata::layered_contours

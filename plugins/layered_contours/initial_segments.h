@@ -26,6 +26,10 @@ struct InitialOptions {
   double searchRange = 3.0;     ///< lateral search reach (the range data used is within 3 m)
   double step = 0.05;           ///< travel between two lateral searches, metres
   bool searchTail = true;       ///< also search the stretch after the last full interval
+  /// Gap edges (splitAtFreeSpaceGaps): an edge with more than this fraction of its length deep
+  /// in free space ends its contour; >= 1 never splits.
+  double gapFreeFraction = 0.8;
+  double gapClearance = 0.10;  ///< m; "deep" = farther than this from any cell that is not free
 };
 
 /// The control points of one side's chain of initial segments, in order of travel.
@@ -45,5 +49,17 @@ bool lateralBoundary(const cv::Mat& free, const Raster& raster, const Pose2& pos
 std::array<Chain, 2> detectInitialSegments(const cv::Mat& free, const Raster& raster,
                                            const std::vector<Pose2>& trajectory,
                                            const InitialOptions& options);
+
+/// Sec. IV-B lists boundary points along the route but not what joins two of them that lie on
+/// different obstacles (either side of a doorway, a desk and the wall behind it): the edge
+/// between them crosses free space, and a plane segment there would be a wall that is not in
+/// the world, one the robot would have driven through. Splits `chain` (pixels) at every edge
+/// with more than `maxFreeFraction` of its samples (one per pixel of length) at free cells
+/// farther than `clearancePx` from any cell that is not free (`freeDistance`, eq. 9's D_2 map);
+/// pieces of a single point are dropped.
+std::vector<std::vector<cv::Point>> splitAtFreeSpaceGaps(const std::vector<cv::Point>& chain,
+                                                         const cv::Mat& freeDistance,
+                                                         double maxFreeFraction,
+                                                         double clearancePx);
 
 }  // namespace strata::layered_contours

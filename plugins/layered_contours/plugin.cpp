@@ -79,6 +79,16 @@ ParamSchema LayeredContoursMapper::schema() {
       .describe(
           "Initial segments: also search the stretch after the last full interval at the run's "
           "end");
+  s.real("gap_free_fraction", 0.8)
+      .range(0, 1)
+      .describe(
+          "Initial segments: an edge with more than this fraction of its length deep in free "
+          "space (a doorway, the gap between two obstacles) ends its contour; 1: never");
+  s.real("gap_clearance", 0.10)
+      .unitIs("m")
+      .range(0, 10)
+      .describe(
+          "Initial segments: 'deep in free space' = farther than this from any non-free cell");
   s.real("sigma_layer0", 4.0)
       .unitIs("px")
       .range(0.1, 100)
@@ -176,6 +186,8 @@ void LayeredContoursMapper::configure(const Params& p) {
   io.searchRange = p.getReal("search_range");
   io.step = p.getReal("search_step");
   io.searchTail = p.getBool("search_tail");
+  io.gapFreeFraction = p.getReal("gap_free_fraction");
+  io.gapClearance = p.getReal("gap_clearance");
   if (io.segmentLength > io.interval)
     throw ConfigError(file, section, "segment_length", "must not exceed interval");
 

@@ -80,7 +80,8 @@ VoxelScores scoreVoxels(const octomap::OcTree& tree, const World& world) {
 constexpr double kVoxelPrecisionFloor = 0.75;  // measured 0.774 (issue goal 0.90: not met)
 constexpr double kVoxelRecallFloor = 0.62;     // measured 0.644 (issue goal 0.80: not met)
 
-// Table I of the indoor paper: candidates / kept after geometry -> success rate (%).
+// Table I of the indoor paper: candidates / kept after geometry -> success rate (%). Measured
+// 82.1 / 86.4 / 83.6 / 88.6 (issue: above the paper in every row: met; >= 95 in 100/20: not).
 void checkTable1(const nlohmann::json& report) {
   struct Row {
     int candidates, kept;
@@ -90,7 +91,7 @@ void checkTable1(const nlohmann::json& report) {
     const std::string key = "table1_" + std::to_string(row.candidates) + "_" +
                             std::to_string(row.kept) + "_success_rate_pct";
     ASSERT_TRUE(report.contains(key)) << key;
-    EXPECT_GE(report.at(key).get<double>(), row.paper) << key << " (the paper's rate)";
+    EXPECT_GT(report.at(key).get<double>(), row.paper) << key << " (the paper's rate)";
   }
 }
 

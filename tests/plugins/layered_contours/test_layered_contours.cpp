@@ -206,6 +206,24 @@ TEST(LayeredContoursInitial, NoBoundaryWithinReachGivesNoPoint) {
                std::invalid_argument);
 }
 
+// An edge across open floor (two obstacles either side of a gap) ends the contour; edges along
+// the boundary do not, however long.
+TEST(LayeredContoursInitial, ChainsSplitWhereAnEdgeCrossesFreeSpace) {
+  cv::Mat free(40, 60, CV_8U, cv::Scalar(1));
+  free.row(0).setTo(0);  // a wall along the top row
+  const cv::Mat d = freeSpaceDistance(free);
+  const std::vector<cv::Point> chain = {{2, 1}, {20, 1}, {30, 35}, {45, 1}, {58, 1}};
+  const auto pieces = splitAtFreeSpaceGaps(chain, d, 0.8, 2.0);
+  // {20,1} -> {30,35} dips 34 rows into the room, as does {30,35} -> {45,1}; the lone {30,35}
+  // is dropped.
+  ASSERT_EQ(pieces.size(), 2u);
+  EXPECT_EQ(pieces[0], (std::vector<cv::Point>{{2, 1}, {20, 1}}));
+  EXPECT_EQ(pieces[1], (std::vector<cv::Point>{{45, 1}, {58, 1}}));
+  EXPECT_EQ(splitAtFreeSpaceGaps(chain, d, 1.0, 2.0).size(), 1u);  // 1: never split
+  // A shallow detour (mostly within the clearance) stays one contour.
+  EXPECT_EQ(splitAtFreeSpaceGaps({{2, 1}, {20, 2}, {40, 1}}, d, 0.8, 2.0).size(), 1u);
+}
+
 TEST(LayeredContoursAcm, EachLayerSettlesOnItsOwnBoundary) {
   // All layers start from the combined boundary (the table edge at y = 0.7 on the left);
   // layer 0 (LRF) must move back to the wall at y = 1.0, layer 1 stay at the table edge and

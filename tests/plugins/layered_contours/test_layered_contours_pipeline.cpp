@@ -74,8 +74,9 @@ TEST(LayeredContoursPipeline, SimulatedOfficeThroughTheHost) {
     totalI += mi;
     totalF += mf;
     // Stereo voxels are thicker and sparser than the true surfaces of the other tests: measured
-    // 0.065 / 0.102 / 0.047 / 0.063 m (layer 1's desk tops are porous); the 10 cm goal is met by
-    // layers 0, 2 and 3 here, 12 cm is asserted for every layer.
+    // 0.071 / 0.115 / 0.056 / 0.070 m (layer 1's desk tops are porous; 0.065 / 0.102 / 0.047 /
+    // 0.063 before chains were split at free-space gaps); the 10 cm goal is met by layers 0, 2
+    // and 3 here, 12 cm is asserted for every layer.
     EXPECT_LT(mf, 0.12) << "layer " << l;
   }
   EXPECT_LT(totalF, totalI * 0.75);
