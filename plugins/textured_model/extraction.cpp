@@ -202,6 +202,67 @@ mrpt::math::TPoint3D texelPoint(const Segment& s, int col, int row, int n) {
   return {s.ax + a * (s.bx - s.ax), s.ay + a * (s.by - s.ay), s.zMax - b * (s.zMax - s.zMin)};
 }
 
+namespace {
+
+/// One texture column (the texels at fixed x, y of a segment) seen from an upright camera:
+/// every texel of it lies in one image column, its image row is linear in z, and the floor-plan
+/// ray from the camera centre towards it meets each occluder at the same parameter t. This is
+/// texelVisible() solved once per column instead of once per texel (same formulas).
+struct ColumnVisibility {
+  bool seen = false;  ///< the column is inside the image horizontally and off the camera axis
+  double u = 0, vTop = 0, vPerMetre = 0, zTop = 0, cz = 0;
+  struct Hit {
+    double t, zMin, zMax;
+  };
+  std::vector<Hit> hits;  ///< occluders strictly between the camera and the column
+
+  bool visible(double z, int height, double& uOut, double& vOut) const {
+    if (!seen) return false;
+    const double v = vTop + vPerMetre * (zTop - z);
+    if (!(v >= -0.5 && v < height - 0.5)) return false;
+    for (const Hit& h : hits) {
+      const double zz = cz + h.t * (z - cz);
+      if (zz >= h.zMin && zz <= h.zMax) return false;
+    }
+    uOut = u, vOut = v;
+    return true;
+  }
+};
+
+ColumnVisibility columnVisibility(const View& view, const std::vector<Segment>& segments,
+                                  const std::vector<int>& occluders, double x, double y,
+                                  double zTop) {
+  ColumnVisibility c;
+  mrpt::math::TPoint3D local;
+  view.cameraPose.inverseComposePoint({x, y, zTop}, local);
+  const double rho = std::hypot(local.x, local.y);
+  if (rho < 1e-9) return c;
+  const double f = view.camera.focal();
+  c.seen = true;
+  c.u = view.camera.column(std::atan2(local.y, local.x));
+  c.vTop = view.camera.cy() - f * local.z / rho;
+  c.vPerMetre = f / rho;
+  c.zTop = zTop;
+  const double cx = view.cameraPose.x(), cy = view.cameraPose.y();
+  c.cz = view.cameraPose.z();
+  const double dx = x - cx, dy = y - cy;
+  for (int k : occluders) {
+    const Segment& s = segments[static_cast<std::size_t>(k)];
+    const double ex = s.bx - s.ax, ey = s.by - s.ay;
+    const double denom = dx * ey - dy * ex;
+    if (std::abs(denom) < 1e-15) continue;
+    const double wx = s.ax - cx, wy = s.ay - cy;
+    const double t = (wx * ey - wy * ex) / denom;
+    if (!(t > 1e-9) || !(t < 1 - 1e-4)) continue;  // texelVisible()'s margins
+    const double q = (wx * dy - wy * dx) / denom;
+    if (q < 0 || q > 1) continue;
+    c.hits.push_back({t, s.zMin, s.zMax});
+  }
+  return c;
+}
+
+}  // namespace
+
 ExtractionResult extractTextures(const std::vector<Segment>& segments,
                                  const std::vector<View>& views, const ExtractionOptions& o) {
   const auto start = std::chrono::steady_clock::now();
@@ -209,6 +270,8 @@ ExtractionResult extractTextures(const std::vector<Segment>& segments,
   r.segments.resize(segments.size());
   r.areas.reserve(views.size());
   for (const auto& view : views) r.areas.push_back(mappedAreas(view, segments));
+  std::vector<bool> isUpright;
+  for (const auto& view : views) isUpright.push_back(upright(view));
 
   const int n = o.textureSize;
   for (std::size_t s = 0; s < segments.size(); ++s) {
@@ -225,24 +288,38 @@ ExtractionResult extractTextures(const std::vector<Segment>& segments,
     if (!o.fillFromOtherViews) order.resize(1);
     out.texture = cv::Mat(n, n, CV_8UC3, cv::Scalar(o.unseen[0], o.unseen[1], o.unseen[2]));
     long long seen = 0, primary = 0;
-    // Occluder candidates per view, computed when a texel first needs that view.
+    // Occluder candidates per view, computed when a texel first needs that view; for upright
+    // cameras the visibility of a whole texture column at once (ColumnVisibility).
     std::vector<std::vector<int>> occluders(order.size());
     std::vector<bool> ready(order.size(), false);
-    for (int row = 0; row < n; ++row)
-      for (int col = 0; col < n; ++col) {
+    std::vector<ColumnVisibility> column(order.size());
+    std::vector<bool> columnReady(order.size(), false);
+    for (int col = 0; col < n; ++col) {
+      std::fill(columnReady.begin(), columnReady.end(), false);
+      for (int row = 0; row < n; ++row) {
         const auto p = texelPoint(segments[s], col, row, n);
         for (std::size_t k = 0; k < order.size(); ++k) {
           const View& view = views[static_cast<std::size_t>(order[k])];
           if (!ready[k]) occluders[k] = occludersOf(view, segments, static_cast<int>(s));
           ready[k] = true;
           double u, v;
-          if (!texelVisible(view, segments, static_cast<int>(s), p, u, v, &occluders[k])) continue;
+          if (isUpright[static_cast<std::size_t>(order[k])]) {
+            if (!columnReady[k]) {
+              const auto top = texelPoint(segments[s], col, 0, n);
+              column[k] = columnVisibility(view, segments, occluders[k], top.x, top.y, top.z);
+              columnReady[k] = true;
+            }
+            if (!column[k].visible(p.z, view.camera.height, u, v)) continue;
+          } else if (!texelVisible(view, segments, static_cast<int>(s), p, u, v, &occluders[k])) {
+            continue;
+          }
           out.texture.at<cv::Vec3b>(row, col) = samplePanorama(view.image, u, v);
           ++seen;
           if (k == 0) ++primary;
           break;
         }
       }
+    }
     const double total = static_cast<double>(n) * n;
     out.coverage = seen / total;
     out.primaryCoverage = primary / total;
