@@ -188,6 +188,44 @@ TEST(TexturedModelAreas, OccluderCullingKeepsVisibilityExact) {
   EXPECT_GT(hidden, 100);
 }
 
+// Upright cameras take the per-column solve, tilted ones the per-texel texelVisible(); a tilt of
+// 1e-7 rad changes no projection by more than 1e-5 px, so both must give the same textures on
+// a cluttered scene with occlusions and views filling in hidden texels.
+TEST(TexturedModelWarp, PerColumnSolveEqualsPerTexelVisibility) {
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> U(-4, 4), Z(0, 1.5);
+  std::vector<txm::Segment> segs;
+  for (int i = 0; i < 30; ++i) {
+    const double x = U(rng), y = U(rng), a = U(rng), z0 = Z(rng);
+    segs.push_back({0, x, y, x + 0.9 * std::cos(a), y + 0.9 * std::sin(a), z0, z0 + 0.6});
+  }
+  std::vector<txm::View> upright, tilted;
+  for (int k = 0; k < 4; ++k) {
+    const cv::Mat img = noiseTexture(720, 10 + k)(cv::Rect(0, 0, 720, 100)).clone();
+    const double x = -1.5 + k, y = 0.3 * k, yaw = 0.7 * k;
+    upright.push_back(panoramaView(CPose3D(x, y, 1.3, yaw, 0, 0), k, img));
+    tilted.push_back(panoramaView(CPose3D(x, y, 1.3, yaw, 1e-7, 0), k, img));
+  }
+  txm::ExtractionOptions o;
+  o.textureSize = 48;
+  const auto a = txm::extractTextures(segs, upright, o);
+  const auto b = txm::extractTextures(segs, tilted, o);
+  long long textured = 0, differing = 0, texels = 0;
+  for (std::size_t s = 0; s < segs.size(); ++s) {
+    ASSERT_EQ(a.segments[s].view, b.segments[s].view) << "segment " << s;
+    if (a.segments[s].texture.empty()) continue;
+    ++textured;
+    EXPECT_NEAR(a.segments[s].coverage, b.segments[s].coverage, 2.0 / (48 * 48)) << s;
+    cv::Mat d;
+    cv::absdiff(a.segments[s].texture, b.segments[s].texture, d);
+    for (int y = 0; y < d.rows; ++y)
+      for (int x = 0; x < d.cols; ++x) differing += d.at<cv::Vec3b>(y, x) != cv::Vec3b(0, 0, 0);
+    texels += 48 * 48;
+  }
+  EXPECT_GT(textured, 15);
+  EXPECT_LE(differing, texels / 1000) << differing << " of " << texels << " texels differ";
+}
+
 TEST(TexturedModelSelection, TheViewOfLargestMappedAreaIsSelected) {
   std::vector<txm::Segment> segs{{0, 0, 3, 2, 3, 0.9, 1.5},    // wall, north of the views
                                  {0, 3, -2, 3, 2, 0.2, 1.6}};  // wall, east of the views
