@@ -99,6 +99,17 @@ int main(int argc, char** argv) {
   for (const auto& c : clouds) ours.insertRays(c.rays, model);
   const double tOurs = now() - t0;
 
+  // DDA steps of the free parts (point model): the L1 key distance origin -> end, per ray
+  double steps = 0;
+  {
+    const double inv = 1 / mo.labeling.voxel;
+    for (const auto& c : clouds)
+      for (const auto& r : c.rays)
+        steps += std::abs(keyOf(r.end.x, inv) - keyOf(r.origin.x, inv)) +
+                 std::abs(keyOf(r.end.y, inv) - keyOf(r.origin.y, inv)) +
+                 std::abs(keyOf(r.end.z, inv) - keyOf(r.origin.z, inv));
+  }
+  std::printf("ray walks: %.0f M DDA steps (%.1f per point)\n", steps / 1e6, steps / points);
   if (oursOnly) {
     for (int rep = 0; rep < 5; ++rep) {
       VoxelMapper m(mo), p(MapperOptions{});

@@ -143,6 +143,92 @@ __attribute__((target("avx2"))) void walkAvx2(const ObservationLabels::Walks& w,
   }
 #undef STRATA_VM_LOAD
 }
+
+bool hasAvx512() {
+  static const bool yes = __builtin_cpu_supports("avx512f");
+  return yes;
+}
+
+/// walkAvx2() in eight AVX-512 lanes, with masks instead of blends; a finished lane is refilled
+/// by masked broadcasts.
+__attribute__((target("avx512f"))) void walkAvx512(const ObservationLabels::Walks& w,
+                                                   std::uint8_t* count) {
+  const std::size_t n = w.size();
+  if (n < 8) {
+    for (std::size_t i = 0; i < n; ++i) walkScalar(w, i, count);
+    return;
+  }
+  __m512d vtx = _mm512_loadu_pd(w.tx.data()), vty = _mm512_loadu_pd(w.ty.data()),
+          vtz = _mm512_loadu_pd(w.tz.data()), vdx = _mm512_loadu_pd(w.dx.data()),
+          vdy = _mm512_loadu_pd(w.dy.data()), vdz = _mm512_loadu_pd(w.dz.data()),
+          vlen = _mm512_loadu_pd(w.len.data());
+  __m512i vidx = _mm512_loadu_si512(w.idx.data()), vend = _mm512_loadu_si512(w.end.data()),
+          vmx = _mm512_loadu_si512(w.mx.data()), vmy = _mm512_loadu_si512(w.my.data()),
+          vmz = _mm512_loadu_si512(w.mz.data());
+  std::size_t next = 8;
+  alignas(64) std::int64_t idx[8];
+  for (;;) {
+    const __mmask8 cxy = _mm512_cmp_pd_mask(vtx, vty, _CMP_LT_OQ);
+    const __mmask8 cxz = _mm512_cmp_pd_mask(vtx, vtz, _CMP_LT_OQ);
+    const __mmask8 cyz = _mm512_cmp_pd_mask(vty, vtz, _CMP_LT_OQ);
+    const __mmask8 sx = cxy & cxz;                          // tx < ty && tx < tz
+    const __mmask8 sy = static_cast<__mmask8>(~cxy & cyz);  // !(tx < ty) && ty < tz
+    const __mmask8 sz = static_cast<__mmask8>(~(sx | sy));
+    vtx = _mm512_mask_add_pd(vtx, sx, vtx, vdx);
+    vty = _mm512_mask_add_pd(vty, sy, vty, vdy);
+    vtz = _mm512_mask_add_pd(vtz, sz, vtz, vdz);
+    vidx = _mm512_mask_add_epi64(vidx, sx, vidx, vmx);
+    vidx = _mm512_mask_add_epi64(vidx, sy, vidx, vmy);
+    vidx = _mm512_mask_add_epi64(vidx, sz, vidx, vmz);
+    const __mmask8 atEnd = _mm512_cmpeq_epi64_mask(vidx, vend);
+    const __m512d tMin = _mm512_maskz_min_pd(0xff, _mm512_maskz_min_pd(0xff, vtx, vty), vtz);
+    const __mmask8 done = static_cast<__mmask8>(atEnd | _mm512_cmp_pd_mask(tMin, vlen, _CMP_GT_OQ));
+    _mm512_store_si512(idx, vidx);
+    for (int l = 0; l < 8; ++l) {
+      if (done & (1 << l)) continue;
+      std::uint8_t& c = count[idx[l]];
+      c = static_cast<std::uint8_t>(c + (c != 255));
+    }
+    if (done == 0) continue;
+    int walking = static_cast<std::uint8_t>(~done);
+    bool exhausted = false;
+    for (int l = 0; l < 8; ++l) {
+      if (!(done & (1 << l))) continue;
+      if (next == n) {
+        exhausted = true;
+        continue;
+      }
+      const std::size_t i = next++;
+      const __mmask8 m = static_cast<__mmask8>(1 << l);
+      vtx = _mm512_mask_mov_pd(vtx, m, _mm512_set1_pd(w.tx[i]));
+      vty = _mm512_mask_mov_pd(vty, m, _mm512_set1_pd(w.ty[i]));
+      vtz = _mm512_mask_mov_pd(vtz, m, _mm512_set1_pd(w.tz[i]));
+      vdx = _mm512_mask_mov_pd(vdx, m, _mm512_set1_pd(w.dx[i]));
+      vdy = _mm512_mask_mov_pd(vdy, m, _mm512_set1_pd(w.dy[i]));
+      vdz = _mm512_mask_mov_pd(vdz, m, _mm512_set1_pd(w.dz[i]));
+      vlen = _mm512_mask_mov_pd(vlen, m, _mm512_set1_pd(w.len[i]));
+      vidx = _mm512_mask_mov_epi64(vidx, m, _mm512_set1_epi64(w.idx[i]));
+      vend = _mm512_mask_mov_epi64(vend, m, _mm512_set1_epi64(w.end[i]));
+      vmx = _mm512_mask_mov_epi64(vmx, m, _mm512_set1_epi64(w.mx[i]));
+      vmy = _mm512_mask_mov_epi64(vmy, m, _mm512_set1_epi64(w.my[i]));
+      vmz = _mm512_mask_mov_epi64(vmz, m, _mm512_set1_epi64(w.mz[i]));
+      walking |= 1 << l;
+    }
+    if (exhausted) {  // the queue is empty: finish the lanes still walking one by one
+      alignas(64) double tx[8], ty[8], tz[8], dx[8], dy[8], dz[8], len[8];
+      alignas(64) std::int64_t end[8], mx[8], my[8], mz[8];
+      _mm512_store_pd(tx, vtx), _mm512_store_pd(ty, vty), _mm512_store_pd(tz, vtz);
+      _mm512_store_pd(dx, vdx), _mm512_store_pd(dy, vdy), _mm512_store_pd(dz, vdz);
+      _mm512_store_pd(len, vlen), _mm512_store_si512(idx, vidx), _mm512_store_si512(end, vend);
+      _mm512_store_si512(mx, vmx), _mm512_store_si512(my, vmy), _mm512_store_si512(mz, vmz);
+      for (int l = 0; l < 8; ++l)
+        if (walking & (1 << l))
+          walkScalar(tx[l], ty[l], tz[l], dx[l], dy[l], dz[l], len[l], idx[l], end[l], mx[l], my[l],
+                     mz[l], count);
+      return;
+    }
+  }
+}
 #endif
 
 Vec3f along(const Vec3f& o, const Vec3f& d, float t) {
@@ -205,9 +291,74 @@ Parts split(const MeasuredRay& r, double k, double voxel) {
 
 }  // namespace
 
-void ObservationLabels::Walks::clear() {
-  for (auto* v : {&tx, &ty, &tz, &dx, &dy, &dz, &len}) v->clear();
-  for (auto* v : {&idx, &end, &mx, &my, &mz}) v->clear();
+#ifdef STRATA_VM_AVX2
+namespace {
+/// startWalk() for segments i .. i + 3 in lanes: the same float and double operations in the
+/// same order (no FMA), std::floor as roundpd.
+__attribute__((target("avx2"))) void startWalksAvx2(const ObservationLabels::Segments& q,
+                                                    std::size_t i, double res, double inv,
+                                                    double t[3][4], double delta[3][4],
+                                                    double len[4], std::int32_t k[3][4],
+                                                    std::int32_t ke[3][4],
+                                                    std::int32_t step[3][4]) {
+  const float* o[3] = {q.ox.data() + i, q.oy.data() + i, q.oz.data() + i};
+  const float* e[3] = {q.ex.data() + i, q.ey.data() + i, q.ez.data() + i};
+  const __m256d vinv = _mm256_set1_pd(inv), vres = _mm256_set1_pd(res);
+  __m128 of[3], d[3];
+  for (int a = 0; a < 3; ++a) {
+    of[a] = _mm_loadu_ps(o[a]);
+    const __m128 ef = _mm_loadu_ps(e[a]);
+    const __m256d kd = _mm256_floor_pd(_mm256_mul_pd(vinv, _mm256_cvtps_pd(of[a])));
+    const __m256d ked = _mm256_floor_pd(_mm256_mul_pd(vinv, _mm256_cvtps_pd(ef)));
+    _mm_store_si128(reinterpret_cast<__m128i*>(k[a]), _mm256_cvttpd_epi32(kd));
+    _mm_store_si128(reinterpret_cast<__m128i*>(ke[a]), _mm256_cvttpd_epi32(ked));
+    d[a] = _mm_sub_ps(ef, of[a]);
+  }
+  const __m128 sq = _mm_add_ps(_mm_add_ps(_mm_mul_ps(d[0], d[0]), _mm_mul_ps(d[1], d[1])),
+                               _mm_mul_ps(d[2], d[2]));
+  const __m128 length = _mm256_cvtpd_ps(_mm256_sqrt_pd(_mm256_cvtps_pd(sq)));
+  _mm256_store_pd(len, _mm256_cvtps_pd(length));
+  const __m256d big = _mm256_set1_pd(std::numeric_limits<double>::max());
+  const __m256d half = _mm256_set1_pd(0.5);
+  for (int a = 0; a < 3; ++a) {
+    const __m128 da = _mm_div_ps(d[a], length);
+    const __m128 pos = _mm_cmpgt_ps(da, _mm_setzero_ps());
+    const __m128 neg = _mm_cmplt_ps(da, _mm_setzero_ps());
+    // +1 / -1 / 0 as int32: the masks are -1 where true
+    const __m128i st = _mm_sub_epi32(_mm_castps_si128(neg), _mm_castps_si128(pos));
+    _mm_store_si128(reinterpret_cast<__m128i*>(step[a]), st);
+    const __m256d sd = _mm256_cvtepi32_pd(st);
+    const __m256d kd = _mm256_cvtepi32_pd(_mm_load_si128(reinterpret_cast<__m128i*>(k[a])));
+    __m256d border = _mm256_mul_pd(_mm256_add_pd(kd, half), vres);
+    // border += static_cast<float>(step * res * 0.5)
+    border = _mm256_add_pd(
+        border, _mm256_cvtps_pd(_mm256_cvtpd_ps(_mm256_mul_pd(_mm256_mul_pd(sd, vres), half))));
+    const __m256d dd = _mm256_cvtps_pd(da);
+    const __m256d tm = _mm256_div_pd(_mm256_sub_pd(border, _mm256_cvtps_pd(of[a])), dd);
+    const __m128 absd = _mm_andnot_ps(_mm_set1_ps(-0.0f), da);
+    const __m256d td = _mm256_div_pd(vres, _mm256_cvtps_pd(absd));
+    const __m256d mask = _mm256_castsi256_pd(
+        _mm256_cvtepi32_epi64(_mm_castps_si128(_mm_or_ps(pos, neg))));  // step != 0
+    _mm256_store_pd(t[a], _mm256_blendv_pd(big, tm, mask));
+    _mm256_store_pd(delta[a], _mm256_blendv_pd(big, td, mask));
+  }
+}
+}  // namespace
+#endif
+
+void ObservationLabels::Walks::reserve(std::size_t capacity) {
+  if (idx.size() >= capacity) return;
+  for (auto* v : {&tx, &ty, &tz, &dx, &dy, &dz, &len}) v->resize(capacity);
+  for (auto* v : {&idx, &end, &mx, &my, &mz}) v->resize(capacity);
+}
+
+void ObservationLabels::Segments::clear() {
+  for (auto* v : {&ox, &oy, &oz, &ex, &ey, &ez}) v->clear();
+}
+
+void ObservationLabels::Segments::push(const Vec3f& from, const Vec3f& to) {
+  ox.push_back(from.x), oy.push_back(from.y), oz.push_back(from.z);
+  ex.push_back(to.x), ey.push_back(to.y), ez.push_back(to.z);
 }
 
 bool ObservationLabels::vectorized() const {
@@ -224,8 +375,26 @@ void ObservationLabels::label(const std::vector<MeasuredRay>& rays, const Labeli
   inv_ = 1.0 / res_;
   counts_ = {};
   counts_.rays = rays.size();
-  std::vector<RayParts>& parts = parts_;
-  parts.clear();
+  const bool fast = vectorized();
+  freeSegments_.clear();
+  occSegments_.clear();
+  // the segments of one ray: free part, occupied part and its four lateral copies (Fig. 3)
+  auto segments = [](const MeasuredRay& r, const Parts& p, auto&& walk) {
+    if (p.free) walk(r.origin, p.freeEnd, kFree, false);
+    if (!p.occupied) return;
+    walk(p.occBegin, p.occEnd, kOccupied, true);
+    if (p.lateral > 0) {
+      const float l = p.lateral;
+      const Vec3f offs[4] = {{l * p.u.x, l * p.u.y, l * p.u.z},
+                             {-l * p.u.x, -l * p.u.y, -l * p.u.z},
+                             {l * p.v.x, l * p.v.y, l * p.v.z},
+                             {-l * p.v.x, -l * p.v.y, -l * p.v.z}};
+      for (const auto& o : offs) walk(plus(p.occBegin, o), plus(p.occEnd, o), kOccupied, true);
+    }
+  };
+  auto queue = [this](const Vec3f& from, const Vec3f& to, std::uint8_t label, bool) {
+    (label == kOccupied ? occSegments_ : freeSegments_).push(from, to);
+  };
   // the box from the extreme coordinates (keyOf is monotonic: the same keys as per point)
   float lo[3] = {std::numeric_limits<float>::max(), std::numeric_limits<float>::max(),
                  std::numeric_limits<float>::max()};
@@ -239,14 +408,14 @@ void ObservationLabels::label(const std::vector<MeasuredRay>& rays, const Labeli
     }
   };
   for (const auto& r : rays) {
-    parts.push_back(split(r, options.occupiedSigmas, res_));
-    const Parts& p = parts.back();
+    const Parts p = split(r, options.occupiedSigmas, res_);
     grow(r.origin, 0);
     grow(p.freeEnd, 0);
     if (p.occupied) {
       grow(p.occBegin, p.lateral);
       grow(p.occEnd, p.lateral);
     }
+    if (fast) segments(r, p, queue);
   }
   if (rays.empty()) {
     n_ = {0, 0, 0};
@@ -270,32 +439,15 @@ void ObservationLabels::label(const std::vector<MeasuredRay>& rays, const Labeli
   occ_.assign(labels_.size(), 0);
   free_.assign(labels_.size(), 0);
 
-  const bool fast = vectorized();
-  freeWalks_.clear();
-  occWalks_.clear();
-  auto walk = [&](const Vec3f& from, const Vec3f& to, std::uint8_t label, bool includeEnd) {
-    if (!fast) return traverse(from, to, label, includeEnd);
-    Walks& w = label == kOccupied ? occWalks_ : freeWalks_;
-    prepare(from, to, label, includeEnd, w);
-    if (w.size() >= kWalkChunk) flush(w, (label == kOccupied ? occ_ : free_).data());
-  };
-  for (std::size_t i = 0; i < rays.size(); ++i) {
-    const MeasuredRay& r = rays[i];
-    const Parts& p = parts[i];
-    if (p.free) walk(r.origin, p.freeEnd, kFree, false);
-    if (!p.occupied) continue;
-    walk(p.occBegin, p.occEnd, kOccupied, true);
-    if (p.lateral > 0) {
-      const float l = p.lateral;
-      const Vec3f offs[4] = {{l * p.u.x, l * p.u.y, l * p.u.z},
-                             {-l * p.u.x, -l * p.u.y, -l * p.u.z},
-                             {l * p.v.x, l * p.v.y, l * p.v.z},
-                             {-l * p.v.x, -l * p.v.y, -l * p.v.z}};
-      for (const auto& o : offs) walk(plus(p.occBegin, o), plus(p.occEnd, o), kOccupied, true);
-    }
+  if (fast) {
+    flushSegments(freeSegments_, kFree, false);
+    flushSegments(occSegments_, kOccupied, true);
+  } else {
+    auto walk = [this](const Vec3f& from, const Vec3f& to, std::uint8_t label, bool includeEnd) {
+      traverse(from, to, label, includeEnd);
+    };
+    for (const auto& r : rays) segments(r, split(r, options.occupiedSigmas, res_), walk);
   }
-  flush(freeWalks_, free_.data());
-  flush(occWalks_, occ_.data());
 
   // labels from the counts (the occupied_fraction rule) by a table of every count pair, 8 voxels
   // at a time, noting the blocks holding labels
@@ -310,6 +462,10 @@ void ObservationLabels::label(const std::vector<MeasuredRay>& rays, const Labeli
     ruleFraction_ = f;
   }
   std::size_t histogram[3] = {0, 0, 0};
+  // locals: the byte stores below could alias the vectors' own pointers
+  const std::uint8_t *const rule = rule_.data(), *const occ = occ_.data(),
+                            *const fre = free_.data();
+  std::uint8_t* const out = labels_.data();
   const int bx = n_[0] / kBlock, by = n_[1] / kBlock, bz = n_[2] / kBlock;
   dirty_.assign(static_cast<std::size_t>(bx) * by * bz, 0);
   for (int z = 0; z < n_[2]; ++z)
@@ -328,8 +484,8 @@ void ObservationLabels::label(const std::vector<MeasuredRay>& rays, const Labeli
         }
         dirty[b] = 1;
         for (std::size_t i = i0; i < i0 + kBlock; ++i) {
-          const std::uint8_t l = rule_[static_cast<unsigned>(occ_[i]) << 8 | free_[i]];
-          labels_[i] = l;
+          const std::uint8_t l = rule[static_cast<unsigned>(occ[i]) << 8 | fre[i]];
+          out[i] = l;
           ++histogram[l];
         }
       }
@@ -341,6 +497,11 @@ void ObservationLabels::label(const std::vector<MeasuredRay>& rays, const Labeli
 void ObservationLabels::flush(Walks& w, std::uint8_t* count) {
   if (w.size() == 0) return;
 #ifdef STRATA_VM_AVX2
+  if (avx512_ && hasAvx512()) {
+    walkAvx512(w, count);
+    w.clear();
+    return;
+  }
   if (hasAvx2()) {
     walkAvx2(w, count);
     w.clear();
@@ -402,14 +563,60 @@ void ObservationLabels::prepare(const Vec3f& from, const Vec3f& to, std::uint8_t
   const std::size_t idx = indexOf(s.k);
   mark(idx, label);
   const std::int64_t stride[3] = {1, n_[0], static_cast<std::int64_t>(n_[0]) * n_[1]};
-  w.tx.push_back(s.tMax[0]), w.ty.push_back(s.tMax[1]), w.tz.push_back(s.tMax[2]);
-  w.dx.push_back(s.tDelta[0]), w.dy.push_back(s.tDelta[1]), w.dz.push_back(s.tDelta[2]);
-  w.len.push_back(s.length);
-  w.idx.push_back(static_cast<std::int64_t>(idx));
-  w.end.push_back(static_cast<std::int64_t>(indexOf(s.ke)));
-  w.mx.push_back(s.step[0] * stride[0]);
-  w.my.push_back(s.step[1] * stride[1]);
-  w.mz.push_back(s.step[2] * stride[2]);
+  const std::size_t j = w.n++;
+  w.tx[j] = s.tMax[0], w.ty[j] = s.tMax[1], w.tz[j] = s.tMax[2];
+  w.dx[j] = s.tDelta[0], w.dy[j] = s.tDelta[1], w.dz[j] = s.tDelta[2];
+  w.len[j] = s.length;
+  w.idx[j] = static_cast<std::int64_t>(idx);
+  w.end[j] = static_cast<std::int64_t>(indexOf(s.ke));
+  w.mx[j] = s.step[0] * stride[0];
+  w.my[j] = s.step[1] * stride[1];
+  w.mz[j] = s.step[2] * stride[2];
+}
+
+void ObservationLabels::flushSegments(Segments& q, std::uint8_t label, bool includeEnd) {
+  walks_.reserve(kWalkChunk);
+  for (std::size_t base = 0; base < q.size(); base += kWalkChunk)
+    setupAndWalk(q, base, std::min(q.size(), base + kWalkChunk), label, includeEnd);
+  q.clear();
+}
+
+void ObservationLabels::setupAndWalk(const Segments& q, std::size_t begin, std::size_t n,
+                                     std::uint8_t label, bool includeEnd) {
+  std::size_t i = begin;
+  walks_.clear();
+#ifdef STRATA_VM_AVX2
+  if (hasAvx2()) {
+    const std::int32_t box[6] = {k0_[0], k0_[1], k0_[2], n_[0], n_[1], n_[2]};
+    for (; i + 4 <= n; i += 4) {
+      alignas(32) double t[3][4], delta[3][4], len[4];
+      alignas(16) std::int32_t k[3][4], ke[3][4], step[3][4];
+      startWalksAvx2(q, i, res_, inv_, t, delta, len, k, ke, step);
+      for (int l = 0; l < 4; ++l) {
+        const std::int32_t a[3] = {k[0][l], k[1][l], k[2][l]};
+        const std::int32_t b[3] = {ke[0][l], ke[1][l], ke[2][l]};
+        const std::size_t endIndex = indexOf(b);
+        if (includeEnd) mark(endIndex, label);
+        if (a[0] == b[0] && a[1] == b[1] && a[2] == b[2]) continue;
+        const std::size_t idx = indexOf(a);
+        mark(idx, label);
+        const std::int64_t stride[3] = {1, box[3], static_cast<std::int64_t>(box[3]) * box[4]};
+        const std::size_t j = walks_.n++;
+        walks_.tx[j] = t[0][l], walks_.ty[j] = t[1][l], walks_.tz[j] = t[2][l];
+        walks_.dx[j] = delta[0][l], walks_.dy[j] = delta[1][l], walks_.dz[j] = delta[2][l];
+        walks_.len[j] = len[l];
+        walks_.idx[j] = static_cast<std::int64_t>(idx);
+        walks_.end[j] = static_cast<std::int64_t>(endIndex);
+        walks_.mx[j] = step[0][l] * stride[0];
+        walks_.my[j] = step[1][l] * stride[1];
+        walks_.mz[j] = step[2][l] * stride[2];
+      }
+    }
+  }
+#endif
+  for (; i < n; ++i)
+    prepare({q.ox[i], q.oy[i], q.oz[i]}, {q.ex[i], q.ey[i], q.ez[i]}, label, includeEnd, walks_);
+  flush(walks_, (label == kOccupied ? occ_ : free_).data());
 }
 
 // The reference: the DDA of octomap::OcTreeBaseImpl::computeRayKeys (Amanatides & Woo), with

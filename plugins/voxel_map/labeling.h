@@ -120,6 +120,8 @@ class ObservationLabels {
   void setReference(bool reference) { reference_ = reference; }
   /// Whether label() uses the AVX2 walk (the CPU has AVX2 and setReference(false)).
   bool vectorized() const;
+  /// false: four AVX2 lanes even where the CPU has AVX-512 (for tests; same labels).
+  void allowAvx512(bool allow) { avx512_ = allow; }
 
   static constexpr int kBlock = 8;  ///< box alignment (the own store's block side)
 
@@ -127,8 +129,17 @@ class ObservationLabels {
   struct Walks {
     std::vector<double> tx, ty, tz, dx, dy, dz, len;
     std::vector<std::int64_t> idx, end, mx, my, mz;
-    std::size_t size() const { return idx.size(); }
+    std::size_t n = 0;  ///< walks held (the arrays are sized to a chunk once)
+    std::size_t size() const { return n; }
+    void clear() { n = 0; }
+    void reserve(std::size_t capacity);
+  };
+  /// Segments to walk, queued before their set-up (structure of arrays).
+  struct Segments {
+    std::vector<float> ox, oy, oz, ex, ey, ez;
     void clear();
+    std::size_t size() const { return ox.size(); }
+    void push(const Vec3f& from, const Vec3f& to);
   };
   struct RayParts;  ///< one ray split into its parts (labeling.cpp)
 
@@ -139,6 +150,10 @@ class ObservationLabels {
   void prepare(const Vec3f& from, const Vec3f& to, std::uint8_t label, bool includeEnd,
                Walks& walks);
   void flush(Walks& walks, std::uint8_t* count);
+  /// Set up and walk the queued segments (AVX2), then clear them.
+  void flushSegments(Segments& segments, std::uint8_t label, bool includeEnd);
+  void setupAndWalk(const Segments& segments, std::size_t begin, std::size_t end,
+                    std::uint8_t label, bool includeEnd);
   std::size_t indexOf(const std::int32_t k[3]) const {
     return (static_cast<std::size_t>(k[2] - k0_[2]) * n_[1] + (k[1] - k0_[1])) * n_[0] +
            (k[0] - k0_[0]);
@@ -152,11 +167,11 @@ class ObservationLabels {
   std::array<std::int32_t, 3> k0_{}, n_{};
   std::vector<std::uint8_t> labels_, occ_, free_;  ///< labels; rays per voxel (saturating)
   std::vector<std::uint8_t> dirty_;                ///< per 8^3 block of the box: any label
-  Walks freeWalks_, occWalks_;
-  std::vector<RayParts> parts_;     ///< per ray of the observation (kept to reuse the memory)
+  Walks walks_;
+  Segments freeSegments_, occSegments_;
   std::vector<std::uint8_t> rule_;  ///< label of (occupied count << 8 | free count)
   double ruleFraction_ = -1;        ///< occupiedFraction rule_ was made for
-  bool reference_ = false;
+  bool reference_ = false, avx512_ = true;
   LabelCounts counts_;
 };
 

@@ -4,6 +4,10 @@
 
 #include <octomap/OcTree.h>
 
+#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
+#include <immintrin.h>
+#endif
+
 #include <array>
 #include <cmath>
 #include <cstring>
@@ -40,6 +44,30 @@ struct Clamp {
   }
 };
 
+#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
+#define STRATA_VM_STORE_AVX2 1
+/// Clamp::apply() on the labelled voxels of one block row (8 labels, 8 floats) in AVX2: the
+/// same float operations in lanes. Returns how many of them were never updated before.
+__attribute__((target("avx2"))) int updateRowAvx2(float* v, const std::uint8_t* labels, float fre,
+                                                  float occ, const Clamp& c) {
+  const __m256i l = _mm256_cvtepu8_epi32(_mm_loadl_epi64(reinterpret_cast<const __m128i*>(labels)));
+  const __m256 isFree = _mm256_castsi256_ps(_mm256_cmpeq_epi32(l, _mm256_set1_epi32(kFree)));
+  const __m256 isOcc = _mm256_castsi256_ps(_mm256_cmpeq_epi32(l, _mm256_set1_epi32(kOccupied)));
+  const __m256 labelled = _mm256_or_ps(isFree, isOcc);
+  const __m256 old = _mm256_loadu_ps(v);
+  const __m256 never = _mm256_cmp_ps(old, old, _CMP_UNORD_Q);
+  const int fresh =
+      __builtin_popcount(static_cast<unsigned>(_mm256_movemask_ps(_mm256_and_ps(never, labelled))));
+  const __m256 x = _mm256_blendv_ps(old, _mm256_set1_ps(c.prior), never);
+  __m256 y = _mm256_add_ps(x, _mm256_blendv_ps(_mm256_set1_ps(fre), _mm256_set1_ps(occ), isOcc));
+  const __m256 hi = _mm256_set1_ps(c.hi), lo = _mm256_set1_ps(c.lo);
+  y = _mm256_blendv_ps(y, hi, _mm256_cmp_ps(y, hi, _CMP_GT_OQ));
+  y = _mm256_blendv_ps(y, lo, _mm256_cmp_ps(y, lo, _CMP_LT_OQ));
+  _mm256_storeu_ps(v, _mm256_blendv_ps(old, y, labelled));
+  return fresh;
+}
+#endif
+
 class BlockStore final : public VoxelStore {
  public:
   explicit BlockStore(const StoreOptions& o)
@@ -64,6 +92,12 @@ class BlockStore final : public VoxelStore {
           if (!block)
             block = blockAt(packBlock(blockOf(origin.x), blockOf(origin.y), blockOf(origin.z)));
           float* v = block + (z * kBlockSide + y) * kBlockSide;
+#ifdef STRATA_VM_STORE_AVX2
+          if (avx2_) {
+            known_ += updateRowAvx2(v, l, fre, occ, clamp_);
+            continue;
+          }
+#endif
           for (int x = 0; x < kBlockSide; ++x) {
             if (!l[x]) continue;
             if (std::isnan(v[x])) ++known_;
@@ -127,6 +161,9 @@ class BlockStore final : public VoxelStore {
   }
 
   Clamp clamp_;
+#ifdef STRATA_VM_STORE_AVX2
+  bool avx2_ = __builtin_cpu_supports("avx2");
+#endif
   std::unordered_map<std::uint64_t, std::uint32_t> index_;
   std::vector<std::unique_ptr<Block>> blocks_;
   std::size_t known_ = 0;

@@ -273,7 +273,8 @@ TEST(Office, VectorWalksLabelLikeTheReferenceWalk) {
   // every observation's labels (stereo with the plugin defaults and with OctoMap's point model,
   // the LRF) from the AVX2 walks against the scalar reference walk, bit for bit
   const auto& d = office();
-  ObservationLabels fast, reference;
+  ObservationLabels fast, avx2, reference;
+  avx2.allowAvx512(false);
   reference.setReference(true);
   LabelingOptions paper, point;
   point.occupiedSigmas = 0;
@@ -287,12 +288,15 @@ TEST(Office, VectorWalksLabelLikeTheReferenceWalk) {
     for (const auto* rays : {&stereo, &lrf})
       for (const auto* opt : {&paper, &point}) {
         fast.label(*rays, *opt);
+        avx2.label(*rays, *opt);
         reference.label(*rays, *opt);
-        std::vector<std::tuple<int, int, int, int>> a, b;
+        std::vector<std::tuple<int, int, int, int>> a, a2, b;
+        avx2.forEach([&](const VoxelKey& k, Label v) { a2.emplace_back(k.x, k.y, k.z, int(v)); });
         fast.forEach([&](const VoxelKey& k, Label v) { a.emplace_back(k.x, k.y, k.z, int(v)); });
         reference.forEach(
             [&](const VoxelKey& k, Label v) { b.emplace_back(k.x, k.y, k.z, int(v)); });
         ASSERT_EQ(a, b) << "frame " << i;
+        ASSERT_EQ(a2, b) << "frame " << i;
         labelled += a.size();
       }
   }

@@ -211,7 +211,8 @@ TEST(Labeling, VectorWalksGiveTheReferenceLabelsBitForBit) {
   std::mt19937 rng(11);
   std::uniform_real_distribution<float> u(-3.0f, 3.0f), s(0.0f, 0.12f), a(0.0f, 0.01f);
   std::uniform_int_distribution<int> grid(-60, 60), kind(0, 9);
-  ObservationLabels fast, reference;
+  ObservationLabels fast, avx2, reference;  // AVX-512 where the CPU has it, AVX2, scalar
+  avx2.allowAvx512(false);
   reference.setReference(true);
   EXPECT_FALSE(reference.vectorized());
   std::printf("vectorized walks on this CPU: %s\n", fast.vectorized() ? "yes" : "no");
@@ -234,11 +235,14 @@ TEST(Labeling, VectorWalksGiveTheReferenceLabelsBitForBit) {
       rays.push_back(r);
     }
     fast.label(rays, opt);
+    avx2.label(rays, opt);
     reference.label(rays, opt);
-    std::vector<std::tuple<int, int, int, int>> lf, lr;
+    std::vector<std::tuple<int, int, int, int>> lf, l2, lr;
     fast.forEach([&](const VoxelKey& k, Label v) { lf.emplace_back(k.x, k.y, k.z, int(v)); });
+    avx2.forEach([&](const VoxelKey& k, Label v) { l2.emplace_back(k.x, k.y, k.z, int(v)); });
     reference.forEach([&](const VoxelKey& k, Label v) { lr.emplace_back(k.x, k.y, k.z, int(v)); });
     ASSERT_EQ(lf, lr) << "observation " << obs;
+    ASSERT_EQ(l2, lr) << "observation " << obs;
     EXPECT_EQ(fast.counts().freeVoxels, reference.counts().freeVoxels);
     EXPECT_EQ(fast.counts().occupiedVoxels, reference.counts().occupiedVoxels);
     EXPECT_EQ(fast.counts().freeVoxels + fast.counts().occupiedVoxels, lf.size());
