@@ -102,21 +102,26 @@ DistanceDistribution localDistribution(const std::vector<LocalPoint>& points,
   return d;
 }
 
-double sadAtShift(const DistanceDistribution& model, const DistanceDistribution& local, int shift) {
+double sadAtShift(const DistanceDistribution& model, const DistanceDistribution& local, int shift,
+                  double differenceCap) {
   const int n = local.bins;
+  const float cap = differenceCap > 0 ? static_cast<float>(differenceCap)
+                                      : std::numeric_limits<float>::infinity();
   double sad = 0;
   for (int l = 0; l < kLayers; ++l)
     for (int i = 0; i < n; ++i) {
       if (!local.observed[static_cast<std::size_t>(l * n + i)]) continue;
-      sad += std::abs(model.at(l, (i + shift) % n) - local.at(l, i));
+      sad += std::min(std::abs(model.at(l, (i + shift) % n) - local.at(l, i)), cap);
     }
   return sad;
 }
 
 GeometryMatch matchDistributions(const DistanceDistribution& model,
-                                 const DistanceDistribution& local, int hypotheses,
-                                 int separation) {
+                                 const DistanceDistribution& local, int hypotheses, int separation,
+                                 double differenceCap) {
   GeometryMatch best;
+  const float cap = differenceCap > 0 ? static_cast<float>(differenceCap)
+                                      : std::numeric_limits<float>::infinity();
   const int n = local.bins;
   if (model.bins != n || n <= 0) return best;
   best.comparedBins = local.observedCount();
@@ -132,7 +137,7 @@ GeometryMatch matchDistributions(const DistanceDistribution& model,
       const float lv = local.value[k];
       const float* m = &m2[static_cast<std::size_t>(i)];
       float* out = sads.data();
-      for (int s = 0; s < n; ++s) out[s] += std::abs(m[s] - lv);
+      for (int s = 0; s < n; ++s) out[s] += std::min(std::abs(m[s] - lv), cap);
     }
   }
   best.sad = std::numeric_limits<double>::infinity();

@@ -25,6 +25,10 @@ struct GeometryOptions {
   /// the nearest point; a small quantile ignores isolated stereo outliers).
   double binQuantile = 0.1;
   int minPointsPerBin = 1;  ///< a local bin with fewer points is unobserved
+  /// Each bin adds min(|model - local|, differenceCap) to the SAD (m; 0: no cap, the paper's
+  /// plain SAD). Objects the model lacks (chairs, the test robot's surroundings changed) then
+  /// cost a bounded amount instead of outweighing the bins that agree.
+  double differenceCap = 0.0;
   bool layerEnabled[kLayers] = {true, true, true, true};
 
   /// Layer (1..3) of a stereo point at height z (robot frame), or -1 outside the bands.
@@ -76,9 +80,10 @@ struct GeometryMatch {
 /// (i + shift) mod bins.
 GeometryMatch matchDistributions(const DistanceDistribution& model,
                                  const DistanceDistribution& local, int hypotheses = 1,
-                                 int separation = 1);
+                                 int separation = 1, double differenceCap = 0);
 
 /// SAD at one given shift.
-double sadAtShift(const DistanceDistribution& model, const DistanceDistribution& local, int shift);
+double sadAtShift(const DistanceDistribution& model, const DistanceDistribution& local, int shift,
+                  double differenceCap = 0);
 
 }  // namespace strata::model_localizer

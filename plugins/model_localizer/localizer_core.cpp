@@ -59,7 +59,8 @@ std::vector<CandidateResult> ModelLocalizerCore::scoreFrame(const DistanceDistri
   for (std::size_t i = 0; i < n; ++i) {
     out[i].candidate = i;
     out[i].geometry =
-        matchDistributions(dists_[i], local, options_.hypotheses, options_.hypothesisSeparation);
+        matchDistributions(dists_[i], local, options_.hypotheses, options_.hypothesisSeparation,
+                           options_.geometry.differenceCap);
     out[i].yaw = out[i].geometry.yaw;
   }
   if (!image.image || image.image->empty()) return out;
@@ -80,7 +81,7 @@ std::vector<CandidateResult> ModelLocalizerCore::scoreFrame(const DistanceDistri
   for (std::size_t i : need) {
     const Candidate& c = model_.candidates[i];
     for (const auto& [shift, sad] : out[i].geometry.alternatives) {
-      const double yaw = shift * binWidth;
+      const double yaw = searchYawByTexture(c, shift * binWidth, image);
       const TextureMatch m = matchTexture(model_.segments, *image.image, image.camera,
                                           image.cameraHeight, c.x, c.y, yaw, options_.texture);
       if (!out[i].texture || m.sad < out[i].texture->sad) {
@@ -90,6 +91,22 @@ std::vector<CandidateResult> ModelLocalizerCore::scoreFrame(const DistanceDistri
     }
   }
   return out;
+}
+
+double ModelLocalizerCore::searchYawByTexture(const Candidate& c, double yaw,
+                                              const FrameImage& image) const {
+  if (!(options_.yawSearch > 0) || !(options_.yawSearchStep > 0)) return yaw;
+  TextureOptions coarse = options_.texture;
+  coarse.pixelStride = std::max(coarse.pixelStride, options_.yawSearchStride);
+  const int steps = static_cast<int>(std::floor(options_.yawSearch / options_.yawSearchStep));
+  double best = yaw, bestSad = std::numeric_limits<double>::infinity();
+  for (int k = -steps; k <= steps; ++k) {
+    const double y = yaw + k * options_.yawSearchStep;
+    const TextureMatch m = matchTexture(model_.segments, *image.image, image.camera,
+                                        image.cameraHeight, c.x, c.y, y, coarse);
+    if (m.sad < bestSad) bestSad = m.sad, best = y;
+  }
+  return best;
 }
 
 std::size_t ModelLocalizerCore::choose(const std::vector<CandidateResult>& results,

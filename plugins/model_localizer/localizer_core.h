@@ -74,6 +74,14 @@ struct LocalizerOptions {
   /// m; kept candidates at least this far apart (keptAfterGeometry; 0 = the paper's best k).
   double keptSeparation = 0;
   int hypothesisSeparation = 30;
+  /// Each hypothesis's orientation is searched by the texture SAD over +- yawSearch (rad) in
+  /// steps of yawSearchStep, comparing every yawSearchStride-th pixel, before the full
+  /// comparison at the best one (the geometry's orientation is off by 4 deg median, 10 deg at
+  /// the 90th percentile at the candidates nearest to the truth; a few degrees of azimuth
+  /// misregister every texture). 0: the geometry's orientations only (the paper).
+  double yawSearch = 0;
+  double yawSearchStep = 0.0523598775598;  // 3 deg
+  int yawSearchStride = 3;
 };
 
 /// The test image of one frame for the appearance matching.
@@ -102,6 +110,9 @@ class ModelLocalizerCore {
   /// (candidates, kept) configuration: the best texture among the best `kept` by geometry.
   std::size_t choose(const std::vector<CandidateResult>& results, const TableRowSpec& row) const;
 
+  /// Texture SAD search of the orientation around `yaw` (LocalizerOptions::yawSearch); `yaw`
+  /// itself when the search is off.
+  double searchYawByTexture(const Candidate& c, double yaw, const FrameImage& image) const;
   /// The orientation of candidate `candidate` refined by the texture SAD over yaw +- `bins`
   /// angular bins around `yaw` (the geometry's orientation has the bin width as step and is
   /// found at the candidate point, not at the test position). Returns `yaw` without an image.

@@ -60,6 +60,12 @@ ParamSchema ModelLocalizer::schema() {
       .range(0, 1)
       .describe(
           "a local bin's distance is this quantile of its points' distances (0 = nearest point)");
+  s.real("bin_difference_cap", 0.6)
+      .unitIs("m")
+      .min(0)
+      .describe(
+          "each bin adds at most this much to the geometry SAD (objects the model lacks cost a "
+          "bounded amount); 0: the paper's plain SAD");
   s.integer("min_points_per_bin", 1)
       .min(1)
       .describe("a local bin with fewer points counts as unobserved (left out of the SAD)");
@@ -84,6 +90,16 @@ ParamSchema ModelLocalizer::schema() {
       .unitIs("deg")
       .range(1, 180)
       .describe("minimum angle between two orientation hypotheses of a candidate");
+  s.real("texture_yaw_search", 12)
+      .unitIs("deg")
+      .range(0, 180)
+      .describe(
+          "each orientation hypothesis is searched +- this much by the texture SAD before the "
+          "comparison (0: the geometry's orientations only, the paper)");
+  s.real("texture_yaw_search_step", 3).unitIs("deg").range(0.1, 90).describe("step of that search");
+  s.integer("texture_yaw_search_stride", 3)
+      .range(1, 16)
+      .describe("that search compares every n-th pixel column and row");
   s.integer("yaw_refine_bins", 3)
       .range(0, 90)
       .describe(
@@ -130,6 +146,7 @@ void ModelLocalizer::configure(const Params& p) {
                         "layer3_max");
   g.minPointRange = p.getReal("min_point_range");
   g.binQuantile = p.getReal("bin_quantile");
+  g.differenceCap = p.getReal("bin_difference_cap");
   g.minPointsPerBin = static_cast<int>(p.getInt("min_points_per_bin"));
   useLrf_ = p.getBool("use_lrf");
   useStereo_ = p.getBool("use_stereo");
@@ -170,6 +187,9 @@ void ModelLocalizer::configure(const Params& p) {
   own_.kept = static_cast<std::size_t>(p.getInt("kept"));
   o.keptSeparation = p.getReal("kept_separation");
   o.hypotheses = useTexture_ ? static_cast<int>(p.getInt("orientation_hypotheses")) : 1;
+  o.yawSearch = mrpt::DEG2RAD(p.getReal("texture_yaw_search"));
+  o.yawSearchStep = mrpt::DEG2RAD(p.getReal("texture_yaw_search_step"));
+  o.yawSearchStride = static_cast<int>(p.getInt("texture_yaw_search_stride"));
   o.hypothesisSeparation = std::max(
       1, static_cast<int>(std::lround(p.getReal("hypothesis_separation") / 360.0 * g.bins)));
   if (useTexture_) {

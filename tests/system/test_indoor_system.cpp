@@ -81,7 +81,7 @@ constexpr double kVoxelPrecisionFloor = 0.75;  // measured 0.774 (issue goal 0.9
 constexpr double kVoxelRecallFloor = 0.62;     // measured 0.644 (issue goal 0.80: not met)
 
 // Table I of the indoor paper: candidates / kept after geometry -> success rate (%). Measured
-// 82.1 / 86.4 / 83.6 / 88.6 (issue: above the paper in every row: met; >= 95 in 100/20: not).
+// 89.3 / 95.7 / 91.4 / 96.4 (issue: above the paper in every row and >= 95 in 100/20: met).
 void checkTable1(const nlohmann::json& report) {
   struct Row {
     int candidates, kept;
@@ -92,6 +92,8 @@ void checkTable1(const nlohmann::json& report) {
                             std::to_string(row.kept) + "_success_rate_pct";
     ASSERT_TRUE(report.contains(key)) << key;
     EXPECT_GT(report.at(key).get<double>(), row.paper) << key << " (the paper's rate)";
+    if (row.candidates == 100 && row.kept == 20)
+      EXPECT_GE(report.at(key).get<double>(), 95.0) << key << " (the issue's goal)";
   }
 }
 
