@@ -184,16 +184,26 @@ __attribute__((target("avx512f"))) void walkAvx512(const ObservationLabels::Walk
     const __m512d tMin = _mm512_maskz_min_pd(0xff, _mm512_maskz_min_pd(0xff, vtx, vty), vtz);
     const __mmask8 done = static_cast<__mmask8>(atEnd | _mm512_cmp_pd_mask(tMin, vlen, _CMP_GT_OQ));
     _mm512_store_si512(idx, vidx);
-    for (int l = 0; l < 8; ++l) {
-      if (done & (1 << l)) continue;
-      std::uint8_t& c = count[idx[l]];
+    if (done == 0) {
+      if (_mm512_cmpeq_epi64_mask(vidx, _mm512_set1_epi64(idx[0])) == 0xff) {
+        std::uint8_t& c = count[idx[0]];  // eight increments of one voxel, saturating
+        c = static_cast<std::uint8_t>(c > 247 ? 255 : c + 8);
+        continue;
+      }
+      for (int l = 0; l < 8; ++l) {
+        std::uint8_t& c = count[idx[l]];
+        c = static_cast<std::uint8_t>(c + (c != 255));
+      }
+      continue;
+    }
+    for (unsigned m = static_cast<std::uint8_t>(~done); m; m &= m - 1) {
+      std::uint8_t& c = count[idx[__builtin_ctz(m)]];
       c = static_cast<std::uint8_t>(c + (c != 255));
     }
-    if (done == 0) continue;
     int walking = static_cast<std::uint8_t>(~done);
     bool exhausted = false;
-    for (int l = 0; l < 8; ++l) {
-      if (!(done & (1 << l))) continue;
+    for (unsigned bits = done; bits; bits &= bits - 1) {
+      const int l = __builtin_ctz(bits);
       if (next == n) {
         exhausted = true;
         continue;
@@ -378,6 +388,7 @@ void ObservationLabels::label(const std::vector<MeasuredRay>& rays, const Labeli
   const bool fast = vectorized();
   freeSegments_.clear();
   occSegments_.clear();
+  occPoints_.clear();
   // the segments of one ray: free part, occupied part and its four lateral copies (Fig. 3)
   auto segments = [](const MeasuredRay& r, const Parts& p, auto&& walk) {
     if (p.free) walk(r.origin, p.freeEnd, kFree, false);
@@ -393,7 +404,10 @@ void ObservationLabels::label(const std::vector<MeasuredRay>& rays, const Labeli
     }
   };
   auto queue = [this](const Vec3f& from, const Vec3f& to, std::uint8_t label, bool) {
-    (label == kOccupied ? occSegments_ : freeSegments_).push(from, to);
+    if (label == kOccupied && from.x == to.x && from.y == to.y && from.z == to.z)
+      occPoints_.push_back(to);  // the point model's end voxel: a mark, no walk
+    else
+      (label == kOccupied ? occSegments_ : freeSegments_).push(from, to);
   };
   // the box from the extreme coordinates (keyOf is monotonic: the same keys as per point)
   float lo[3] = {std::numeric_limits<float>::max(), std::numeric_limits<float>::max(),
@@ -440,6 +454,10 @@ void ObservationLabels::label(const std::vector<MeasuredRay>& rays, const Labeli
   free_.assign(labels_.size(), 0);
 
   if (fast) {
+    for (const Vec3f& p : occPoints_) {
+      const std::int32_t k[3] = {keyOf(p.x, inv_), keyOf(p.y, inv_), keyOf(p.z, inv_)};
+      mark(indexOf(k), kOccupied);
+    }
     flushSegments(freeSegments_, kFree, false);
     flushSegments(occSegments_, kOccupied, true);
   } else {

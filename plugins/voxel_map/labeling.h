@@ -169,6 +169,7 @@ class ObservationLabels {
   std::vector<std::uint8_t> dirty_;                ///< per 8^3 block of the box: any label
   Walks walks_;
   Segments freeSegments_, occSegments_;
+  std::vector<Vec3f> occPoints_;    ///< occupied parts of a single point
   std::vector<std::uint8_t> rule_;  ///< label of (occupied count << 8 | free count)
   double ruleFraction_ = -1;        ///< occupiedFraction rule_ was made for
   bool reference_ = false, avx512_ = true;
