@@ -150,17 +150,21 @@ int main(int argc, char** argv) {
       }
   const double res = mo.labeling.voxel;
   for (int k = 0; k < 3; ++k) lo[k] = std::floor(lo[k] / res - 1) * res, hi[k] += 2 * res;
+  std::vector<mrpt::maps::CSimplePointsMap> mpts(clouds.size());
+  for (std::size_t i = 0; i < clouds.size(); ++i)
+    for (const auto& r : clouds[i].rays) mpts[i].insertPointFast(r.end.x, r.end.y, r.end.z);
+  // The dense grid's allocation and clearing is timed: ours and OctoMap's allocate their map
+  // while integrating (only the bounding box, which they do not need, is computed untimed).
+  t0 = now();
   mrpt::maps::COccupancyGridMap3D grid({lo[0], lo[1], lo[2]}, {hi[0], hi[1], hi[2]},
                                        static_cast<float>(res));
-  grid.insertionOptions.maxDistanceInsertion = 100;
+  const double tMrptAlloc = now() - t0;
+  // insertRay() reads only these two; maxDistanceInsertion and insertPointCloud's
+  // maxValidRange are not used by MRPT 2.5's 3D grid (the points are within 3 m anyway)
   grid.insertionOptions.maxOccupancyUpdateCertainty = static_cast<float>(model.octomapProbHit());
   grid.insertionOptions.maxFreenessUpdateCertainty =
       static_cast<float>(1 - model.octomapProbMiss());
   grid.insertionOptions.decimation = 1;
-  std::vector<mrpt::maps::CSimplePointsMap> mpts(clouds.size());
-  for (std::size_t i = 0; i < clouds.size(); ++i)
-    for (const auto& r : clouds[i].rays) mpts[i].insertPointFast(r.end.x, r.end.y, r.end.z);
-  t0 = now();
   for (std::size_t i = 0; i < clouds.size(); ++i)
     grid.insertPointCloud({origins[i].x(), origins[i].y(), origins[i].z()}, mpts[i]);
   const double tMrpt = now() - t0;
@@ -245,7 +249,12 @@ int main(int argc, char** argv) {
       (memOcto / octoVoxels) / (memOurs / ours.store().knownVoxels()),
       memMrpt / std::max<std::size_t>(mrptKnown, 1),
       (memMrpt / std::max<std::size_t>(mrptKnown, 1)) / (memOurs / ours.store().knownVoxels()));
-  std::printf("ours: labelling %.3f s, update %.3f s\n", ours.stats().labelSeconds,
-              ours.stats().updateSeconds);
+  std::printf(
+      "ours: labelling %.3f s, update %.3f s, %.0f labelled voxels per observation; MRPT: grid "
+      "allocation %.3f s of its %.3f s\n",
+      ours.stats().labelSeconds, ours.stats().updateSeconds,
+      static_cast<double>(ours.stats().labelledFree + ours.stats().labelledOccupied) /
+          clouds.size(),
+      tMrptAlloc, tMrpt);
   return 0;
 }

@@ -177,9 +177,9 @@ __attribute__((target("avx512f"))) void walkAvx512(const ObservationLabels::Walk
     vtx = _mm512_mask_add_pd(vtx, sx, vtx, vdx);
     vty = _mm512_mask_add_pd(vty, sy, vty, vdy);
     vtz = _mm512_mask_add_pd(vtz, sz, vtz, vdz);
-    vidx = _mm512_mask_add_epi64(vidx, sx, vidx, vmx);
-    vidx = _mm512_mask_add_epi64(vidx, sy, vidx, vmy);
-    vidx = _mm512_mask_add_epi64(vidx, sz, vidx, vmz);
+    // the move of each lane's chosen axis, then one add (a short chain through vidx)
+    vidx =
+        _mm512_add_epi64(vidx, _mm512_mask_mov_epi64(_mm512_mask_mov_epi64(vmz, sx, vmx), sy, vmy));
     const __mmask8 atEnd = _mm512_cmpeq_epi64_mask(vidx, vend);
     const __m512d tMin = _mm512_maskz_min_pd(0xff, _mm512_maskz_min_pd(0xff, vtx, vty), vtz);
     const __mmask8 done = static_cast<__mmask8>(atEnd | _mm512_cmp_pd_mask(tMin, vlen, _CMP_GT_OQ));
