@@ -83,9 +83,9 @@ void addPoint(std::vector<MeasuredRay>& out, const Vec3f& o, const Vec3f& p, flo
 
 }  // namespace
 
-std::vector<MeasuredRay> stereoRays(const mrpt::obs::CObservation3DRangeScan& obs,
-                                    const mrpt::poses::CPose3D& robot, const RayOptions& opt,
-                                    RayCounts& counts) {
+void stereoRays(const mrpt::obs::CObservation3DRangeScan& obs, const mrpt::poses::CPose3D& robot,
+                const RayOptions& opt, RayCounts& counts, std::vector<MeasuredRay>& out) {
+  out.clear();
   checkFinitePose(obs.sensorPose, "the sensor pose");
   const Transform tf(robot + obs.sensorPose);
   const Vec3f o = tf.origin();
@@ -97,22 +97,24 @@ std::vector<MeasuredRay> stereoRays(const mrpt::obs::CObservation3DRangeScan& ob
       obs.stdError > 0 && std::isfinite(obs.stdError) ? obs.stdError : opt.stereoSigmaRange);
   const auto* sigmaR = layer(obs, "sigma_range");
   const auto* sigmaD = layer(obs, "sigma_direction_urad");
-  auto sigmasAt = [&](std::size_t v, std::size_t u, const std::string& where) {
+  // `point` names the points3D entry in a message (the pixel alone when point < 0); the
+  // message is only built on an error (this runs for every point)
+  auto sigmasAt = [&](std::size_t v, std::size_t u, long point) {
     float sr = defaultSigma, sd = static_cast<float>(opt.stereoSigmaDirection);
     for (const auto* m : {sigmaR, sigmaD}) {
       if (!m) continue;
       if (v >= static_cast<std::size_t>(m->rows()) || u >= static_cast<std::size_t>(m->cols()))
-        throw ObservationError(where + ": pixel (u " + std::to_string(u) + ", v " +
-                               std::to_string(v) + ") is outside the " +
-                               (m == sigmaR ? "sigma_range" : "sigma_direction_urad") + " layer (" +
-                               std::to_string(m->cols()) + " x " + std::to_string(m->rows()) + ")");
+        throw ObservationError(
+            (point < 0 ? std::string("pixel") : "point " + std::to_string(point)) + ": pixel (u " +
+            std::to_string(u) + ", v " + std::to_string(v) + ") is outside the " +
+            (m == sigmaR ? "sigma_range" : "sigma_direction_urad") + " layer (" +
+            std::to_string(m->cols()) + " x " + std::to_string(m->rows()) + ")");
     }
     if (sigmaR) sr = static_cast<float>((*sigmaR)(v, u) * units);
     if (sigmaD) sd = static_cast<float>((*sigmaD)(v, u) * 1e-6);
     return std::pair<float, float>(sr, sd);
   };
 
-  std::vector<MeasuredRay> out;
   if (!obs.points3D_x.empty()) {
     const std::size_t n = obs.points3D_x.size();
     if (obs.points3D_y.size() != n || obs.points3D_z.size() != n)
@@ -138,12 +140,12 @@ std::vector<MeasuredRay> stereoRays(const mrpt::obs::CObservation3DRangeScan& ob
       ++counts.measured;
       std::pair<float, float> s{defaultSigma, static_cast<float>(opt.stereoSigmaDirection)};
       if (indexed)
-        s = sigmasAt(obs.points3D_idxs_y[i], obs.points3D_idxs_x[i], "point " + std::to_string(i));
+        s = sigmasAt(obs.points3D_idxs_y[i], obs.points3D_idxs_x[i], static_cast<long>(i));
       if (!std::isfinite(s.first) || !std::isfinite(s.second))
         throw ObservationError("point " + std::to_string(i) + " has a sigma that is not finite");
       addPoint(out, o, tf.apply(x, y, z), s.first, s.second, cx, cy, opt, counts);
     }
-    return out;
+    return;
   }
   if (!obs.hasRangeImage || obs.rangeImage.rows() == 0)
     throw ObservationError("the observation has neither points3D nor a range image");
@@ -168,9 +170,16 @@ std::vector<MeasuredRay> stereoRays(const mrpt::obs::CObservation3DRangeScan& ob
       }
       ++counts.measured;
       const auto d = cam->pixelToRay(static_cast<double>(u), static_cast<double>(v));
-      const auto s = sigmasAt(v, u, "pixel");
+      const auto s = sigmasAt(v, u, -1);
       addPoint(out, o, tf.apply(r * d.x, r * d.y, r * d.z), s.first, s.second, cx, cy, opt, counts);
     }
+}
+
+std::vector<MeasuredRay> stereoRays(const mrpt::obs::CObservation3DRangeScan& obs,
+                                    const mrpt::poses::CPose3D& robot, const RayOptions& opt,
+                                    RayCounts& counts) {
+  std::vector<MeasuredRay> out;
+  stereoRays(obs, robot, opt, counts, out);
   return out;
 }
 

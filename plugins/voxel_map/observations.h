@@ -60,6 +60,9 @@ struct RayCounts {
 std::vector<MeasuredRay> stereoRays(const mrpt::obs::CObservation3DRangeScan& obs,
                                     const mrpt::poses::CPose3D& robot, const RayOptions& options,
                                     RayCounts& counts);
+/// The same into `out` (cleared first; its memory is reused between observations).
+void stereoRays(const mrpt::obs::CObservation3DRangeScan& obs, const mrpt::poses::CPose3D& robot,
+                const RayOptions& options, RayCounts& counts, std::vector<MeasuredRay>& out);
 
 /// Rays of a 2D laser scan at robot pose `robot`. Throws ObservationError on bad content.
 std::vector<MeasuredRay> lrfRays(const mrpt::obs::CObservation2DRangeScan& obs,

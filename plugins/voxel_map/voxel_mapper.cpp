@@ -60,8 +60,8 @@ void VoxelMapper::insertRays(const std::vector<MeasuredRay>& rays, const SensorM
 void VoxelMapper::insertStereo(const mrpt::obs::CObservation3DRangeScan& obs,
                                const mrpt::poses::CPose3D& robot) {
   RayCounts c;
-  const auto rays = stereoRays(obs, robot, options_.rays, c);
-  insertRays(rays, options_.stereo);
+  stereoRays(obs, robot, options_.rays, c, rays_);
+  insertRays(rays_, options_.stereo);
   stats_.stereo += c;
   ++stats_.stereoObservations;
 }

@@ -81,6 +81,7 @@ class VoxelMapper {
   MapperOptions options_;
   std::unique_ptr<VoxelStore> store_;
   ObservationLabels labels_;
+  std::vector<MeasuredRay> rays_;  ///< the current stereo observation's (memory reused)
   MapperStats stats_;
   float obstacleL_, freeL_;
 };
