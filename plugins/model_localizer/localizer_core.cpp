@@ -93,20 +93,26 @@ std::vector<CandidateResult> ModelLocalizerCore::scoreFrame(const DistanceDistri
   return out;
 }
 
+double ModelLocalizerCore::bestYawByTexture(const Candidate& c, double yaw, const FrameImage& image,
+                                            int steps, double step,
+                                            const TextureOptions& texture) const {
+  double best = yaw, bestSad = std::numeric_limits<double>::infinity();
+  for (int k = -steps; k <= steps; ++k) {
+    const double y = yaw + k * step;
+    const TextureMatch m = matchTexture(model_.segments, *image.image, image.camera,
+                                        image.cameraHeight, c.x, c.y, y, texture);
+    if (m.sad < bestSad) bestSad = m.sad, best = y;
+  }
+  return best;
+}
+
 double ModelLocalizerCore::searchYawByTexture(const Candidate& c, double yaw,
                                               const FrameImage& image) const {
   if (!(options_.yawSearch > 0) || !(options_.yawSearchStep > 0)) return yaw;
   TextureOptions coarse = options_.texture;
   coarse.pixelStride = std::max(coarse.pixelStride, options_.yawSearchStride);
   const int steps = static_cast<int>(std::floor(options_.yawSearch / options_.yawSearchStep));
-  double best = yaw, bestSad = std::numeric_limits<double>::infinity();
-  for (int k = -steps; k <= steps; ++k) {
-    const double y = yaw + k * options_.yawSearchStep;
-    const TextureMatch m = matchTexture(model_.segments, *image.image, image.camera,
-                                        image.cameraHeight, c.x, c.y, y, coarse);
-    if (m.sad < bestSad) bestSad = m.sad, best = y;
-  }
-  return best;
+  return bestYawByTexture(c, yaw, image, steps, options_.yawSearchStep, coarse);
 }
 
 std::size_t ModelLocalizerCore::choose(const std::vector<CandidateResult>& results,
@@ -127,19 +133,9 @@ std::size_t ModelLocalizerCore::choose(const std::vector<CandidateResult>& resul
 double ModelLocalizerCore::refineYaw(std::size_t candidate, double yaw, const FrameImage& image,
                                      int bins) const {
   if (!image.image || image.image->empty() || bins <= 0) return yaw;
-  const Candidate& c = model_.candidates.at(candidate);
   const double step = options_.geometry.binWidth() / 2;  // half-bin steps
-  double best = yaw, bestSad = std::numeric_limits<double>::infinity();
-  for (int k = -2 * bins; k <= 2 * bins; ++k) {
-    const double y = yaw + k * step;
-    const TextureMatch m = matchTexture(model_.segments, *image.image, image.camera,
-                                        image.cameraHeight, c.x, c.y, y, options_.texture);
-    if (m.sad < bestSad) {
-      bestSad = m.sad;
-      best = y;
-    }
-  }
-  return best;
+  return bestYawByTexture(model_.candidates.at(candidate), yaw, image, 2 * bins, step,
+                          options_.texture);
 }
 
 std::vector<CandidateScore> toScores(std::size_t frame, const Pose2& truth, const Model& model,

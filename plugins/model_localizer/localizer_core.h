@@ -119,6 +119,10 @@ class ModelLocalizerCore {
   double refineYaw(std::size_t candidate, double yaw, const FrameImage& image, int bins) const;
 
  private:
+  /// The orientation of yaw + k step, |k| <= steps, with the least texture SAD at candidate c.
+  double bestYawByTexture(const Candidate& c, double yaw, const FrameImage& image, int steps,
+                          double step, const TextureOptions& texture) const;
+
   Model model_;
   LocalizerOptions options_;
   std::vector<DistanceDistribution> dists_;
