@@ -26,14 +26,15 @@ ContourResult computeContours(const mrpt::maps::COccupancyGridMap2D& lrf,
   const Raster& r = res.maps.raster;
   InitialOptions io = o.initial;
   const auto chains = detectInitialSegments(res.maps.freeSpace, r, trajectory, io);
+  const cv::Mat freeDistance = freeSpaceDistance(res.maps.freeSpace);
   for (const auto& c : chains) {
     std::vector<cv::Point> px;
     for (const auto& p : c.points) {
       const cv::Point q = toPixel(r, p);
       if (px.empty() || px.back() != q) px.push_back(q);
     }
-    for (auto& piece : splitAtFreeSpaceGaps(px, freeSpaceDistance(res.maps.freeSpace),
-                                            io.gapFreeFraction, io.gapClearance / r.cell))
+    for (auto& piece :
+         splitAtFreeSpaceGaps(px, freeDistance, io.gapFreeFraction, io.gapClearance / r.cell))
       res.initial.push_back(std::move(piece));
   }
   ActiveContours acm(res.maps, o.acm);

@@ -9,10 +9,10 @@ namespace strata::textured_model {
 
 namespace {
 
-/// Ray parameter t where C + t d meets the vertical quad of `s` (any t > tMin), or -1.
-/// `d` need not be of unit length; the 2D solve is C.xy + t d.xy = a + q (b - a), q in [0, 1].
-inline double hitSegment(const Segment& s, double cx, double cy, double cz, double dx, double dy,
-                         double dz, double tMin) {
+/// Floor-plan solve: the ray parameter t > tMin where C.xy + t d.xy meets the segment
+/// a + q (b - a), q in [0, 1], or -1 (parallel, behind, or beside the segment). `d` need not
+/// be of unit length.
+inline double planHit(const Segment& s, double cx, double cy, double dx, double dy, double tMin) {
   const double ex = s.bx - s.ax, ey = s.by - s.ay;
   const double denom = dx * ey - dy * ex;
   if (std::abs(denom) < 1e-15) return -1;  // ray parallel to the segment's plane
@@ -21,6 +21,14 @@ inline double hitSegment(const Segment& s, double cx, double cy, double cz, doub
   if (!(t > tMin)) return -1;
   const double q = (wx * dy - wy * dx) / denom;
   if (q < 0 || q > 1) return -1;
+  return t;
+}
+
+/// Ray parameter t where C + t d meets the vertical quad of `s` (any t > tMin), or -1.
+inline double hitSegment(const Segment& s, double cx, double cy, double cz, double dx, double dy,
+                         double dz, double tMin) {
+  const double t = planHit(s, cx, cy, dx, dy, tMin);
+  if (t < 0) return -1;
   const double z = cz + t * dz;
   if (z < s.zMin || z > s.zMax) return -1;
   return t;
@@ -56,16 +64,8 @@ std::vector<int> segmentIdBuffer(const View& view, const std::vector<Segment>& s
       const double dx = R(0, 0) * lx + R(0, 1) * ly, dy = R(1, 0) * lx + R(1, 1) * ly;
       hits.clear();
       for (std::size_t k = 0; k < segments.size(); ++k) {
-        const Segment& s = segments[k];
-        const double ex = s.bx - s.ax, ey = s.by - s.ay;
-        const double denom = dx * ey - dy * ex;
-        if (std::abs(denom) < 1e-15) continue;
-        const double wx = s.ax - cx, wy = s.ay - cy;
-        const double rho = (wx * ey - wy * ex) / denom;
-        if (!(rho > 1e-9)) continue;
-        const double q = (wx * dy - wy * dx) / denom;
-        if (q < 0 || q > 1) continue;
-        hits.emplace_back(rho, static_cast<int>(k));
+        const double rho = planHit(segments[k], cx, cy, dx, dy, 1e-9);
+        if (rho > 0) hits.emplace_back(rho, static_cast<int>(k));
       }
       if (hits.empty()) continue;
       std::sort(hits.begin(), hits.end());
@@ -248,15 +248,8 @@ ColumnVisibility columnVisibility(const View& view, const std::vector<Segment>& 
   const double dx = x - cx, dy = y - cy;
   for (int k : occluders) {
     const Segment& s = segments[static_cast<std::size_t>(k)];
-    const double ex = s.bx - s.ax, ey = s.by - s.ay;
-    const double denom = dx * ey - dy * ex;
-    if (std::abs(denom) < 1e-15) continue;
-    const double wx = s.ax - cx, wy = s.ay - cy;
-    const double t = (wx * ey - wy * ex) / denom;
-    if (!(t > 1e-9) || !(t < 1 - 1e-4)) continue;  // texelVisible()'s margins
-    const double q = (wx * dy - wy * dx) / denom;
-    if (q < 0 || q > 1) continue;
-    c.hits.push_back({t, s.zMin, s.zMax});
+    const double t = planHit(s, cx, cy, dx, dy, 1e-9);
+    if (t > 0 && t < 1 - 1e-4) c.hits.push_back({t, s.zMin, s.zMax});  // texelVisible()'s margins
   }
   return c;
 }
