@@ -283,6 +283,31 @@ TEST(Geometry, SadIsMinimalAtTheTruePoseAndOrientation) {
   EXPECT_LT(h.comparedBins, atTruth.comparedBins);
 }
 
+// bin_difference_cap: an object the model lacks (a chair 0.5 m in front of the robot over 40
+// bins) adds at most the cap per bin, so the true orientation still wins; without the cap it
+// costs its full 2+ m per bin. sadAtShift() and matchDistributions() agree on the capped sum.
+TEST(Geometry, DifferenceCapBoundsUnmodelledObjects) {
+  const ml::Model m = room(false);
+  ml::GeometryOptions o;
+  const double x = 2.2, y = 1.4, yaw = 37.0 * M_PI / 180;
+  auto pts = idealPoints(m, x, y, yaw);
+  for (int k = 0; k < 400; ++k) {  // the chair: layers 0-3, azimuths 0..40 deg, 0.5 m
+    const double a = (k % 100) * 0.4 * M_PI / 180;
+    pts.push_back({static_cast<float>(0.5 * std::cos(a)), static_cast<float>(0.5 * std::sin(a)),
+                   static_cast<std::uint8_t>(k / 100)});
+  }
+  const auto model = ml::modelDistribution(m.segments, x, y, o);
+  const auto local = ml::localDistribution(pts, o);
+  const auto plain = ml::matchDistributions(model, local);
+  const auto capped = ml::matchDistributions(model, local, 1, 1, 0.3);
+  EXPECT_NEAR(capped.yaw * 180 / M_PI, 37.0, 1.01);
+  EXPECT_LT(capped.sad, plain.sad - 50.0);
+  EXPECT_NEAR(ml::sadAtShift(model, local, capped.shift, 0.3), capped.sad, 1e-3 * capped.sad);
+  EXPECT_NEAR(ml::sadAtShift(model, local, plain.shift), plain.sad, 1e-3 * plain.sad);
+  // Every bin adds at most the cap.
+  EXPECT_LE(capped.sad, 0.3 * capped.comparedBins + 1e-6);
+}
+
 TEST(LocalMap, ChainsFramesByOdometryIntoTheCurrentFrame) {
   // A world point (3, 1) seen from poses p0 = (0, 0, 0) and p1 = p0 + (1, 0.5, 30 deg).
   const ml::Pose2 p0{0, 0, 0}, inc{1, 0.5, M_PI / 6};
