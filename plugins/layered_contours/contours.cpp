@@ -22,7 +22,11 @@ ContourResult computeContours(const mrpt::maps::COccupancyGridMap2D& lrf,
                               const std::vector<Point3>& voxels,
                               const std::vector<Pose2>& trajectory, const ContourOptions& o) {
   ContourResult res;
-  res.maps = buildLayerMaps(lrf, voxels, o.layers);
+  if (trajectory.empty())
+    throw std::invalid_argument("there is no robot pose (the contours start from the trajectory)");
+  std::vector<Point2> viewpoints;  // the acquisition positions
+  for (const auto& p : trajectory) viewpoints.push_back(Point2{p.x, p.y});
+  res.maps = buildLayerMaps(lrf, voxels, o.layers, viewpoints);
   const Raster& r = res.maps.raster;
   InitialOptions io = o.initial;
   const auto chains = detectInitialSegments(res.maps.freeSpace, r, trajectory, io);

@@ -10,16 +10,6 @@
 
 namespace strata::layered_contours {
 
-/// A planar robot pose (world frame): metres, radians.
-struct Pose2 {
-  double x = 0, y = 0, yaw = 0;
-};
-
-/// A 2D point, metres (world frame).
-struct Point2 {
-  double x = 0, y = 0;
-};
-
 struct InitialOptions {
   double interval = 3.0;        ///< Sec. IV-B 2): positions every 3 m of travel
   double segmentLength = 0.75;  ///< Sec. IV-B 2): segments of about 75 cm

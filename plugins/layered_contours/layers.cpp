@@ -2,7 +2,9 @@
 
 #include <opencv2/imgproc.hpp>
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 
 namespace strata::layered_contours {
@@ -30,6 +32,8 @@ void checkOptions(const LayerOptions& o) {
     throw std::invalid_argument("the grid's free threshold must be below its occupied one");
   for (double s : o.sigma)
     if (!(s > 0)) throw std::invalid_argument("every Gaussian sigma must be positive");
+  if (o.externalImage == ExternalImage::Visible && !(o.visibleRange > 0))
+    throw std::invalid_argument("the visible range must be positive");
 }
 
 /// Obstacle cells 8-adjacent to a free cell.
@@ -130,6 +134,39 @@ cv::Mat externalEnergy(const cv::Mat& obstacleImage, double sigma, GaussianScale
   return blurred * (-factor);
 }
 
+cv::Mat visibleObstacles(const cv::Mat& obstacle, const std::vector<cv::Point2d>& viewpoints,
+                         double rangePixels) {
+  cv::Mat seen(obstacle.size(), CV_8U, cv::Scalar(0));
+  // Rays 1/2 pixel apart at the far end, sampled every 1/4 pixel (the nearest cell of each
+  // sample): no cell within the range is skipped, but a ray may slip between two obstacle cells
+  // that touch only at a corner (stereo cells of one surface often do not touch at all).
+  const int directions = std::max(8, static_cast<int>(std::ceil(4 * M_PI * rangePixels)));
+  constexpr double kStep = 0.25;
+  const int samples = static_cast<int>(std::floor(rangePixels / kStep));
+  const double cols = obstacle.cols - 0.5, rows = obstacle.rows - 0.5;
+  for (const auto& v : viewpoints) {
+    if (!std::isfinite(v.x) || !std::isfinite(v.y)) continue;
+    const int vx = static_cast<int>(std::lround(v.x)), vy = static_cast<int>(std::lround(v.y));
+    if (vx < 0 || vy < 0 || vx >= obstacle.cols || vy >= obstacle.rows) continue;
+    if (obstacle.at<unsigned char>(vy, vx)) continue;  // inside an obstacle: sees nothing
+    for (int d = 0; d < directions; ++d) {
+      const double a = 2 * M_PI * d / directions;
+      const double cx = std::cos(a) * kStep, sy = std::sin(a) * kStep;
+      for (int i = 1; i <= samples; ++i) {
+        const double px = v.x + cx * i, py = v.y + sy * i;
+        if (!(px >= -0.5 && py >= -0.5 && px < cols && py < rows)) break;  // left the raster
+        // the nearest cell (round half up; the samples are never negative here)
+        const int x = static_cast<int>(px + 0.5), y = static_cast<int>(py + 0.5);
+        if (obstacle.at<unsigned char>(y, x)) {
+          seen.at<unsigned char>(y, x) = 1;
+          break;
+        }
+      }
+    }
+  }
+  return seen;
+}
+
 cv::Mat freeSpaceDistance(const cv::Mat& free) {
   // Distance from each free cell to the nearest zero (non-free) cell, pixels; 0 where not free.
   cv::Mat bounded;
@@ -140,8 +177,11 @@ cv::Mat freeSpaceDistance(const cv::Mat& free) {
 }
 
 LayerMaps buildLayerMaps(const mrpt::maps::COccupancyGridMap2D& lrf,
-                         const std::vector<Point3>& voxels, const LayerOptions& o) {
+                         const std::vector<Point3>& voxels, const LayerOptions& o,
+                         const std::vector<Point2>& viewpoints) {
   checkOptions(o);
+  if (o.externalImage == ExternalImage::Visible && viewpoints.empty())
+    throw std::invalid_argument("the visible obstacle image needs at least one viewpoint");
   LayerMaps m;
   Raster& r = m.raster;
   r.cell = o.cell;
@@ -191,6 +231,10 @@ LayerMaps buildLayerMaps(const mrpt::maps::COccupancyGridMap2D& lrf,
     m.holesFilled[l] = fillSmallHoles(m.obstacle[l], o.minHoleCells);
   }
 
+  std::vector<cv::Point2d> viewPixels;  // cell centres at integer coordinates
+  for (const auto& v : viewpoints)
+    viewPixels.emplace_back((v.x - r.x0) / r.cell - 0.5, (v.y - r.y0) / r.cell - 0.5);
+
   // The 2D free space: free for the LRF and no obstacle in any layer.
   m.freeSpace = m.lrfFree.clone();
   for (int l = 1; l < kLayers; ++l) m.freeSpace.setTo(0, m.obstacle[l]);
@@ -205,6 +249,8 @@ LayerMaps buildLayerMaps(const mrpt::maps::COccupancyGridMap2D& lrf,
     }
     const cv::Mat image = o.externalImage == ExternalImage::Faces
                               ? facesOf(m.obstacle[l], m.layerFree[l])
+                          : o.externalImage == ExternalImage::Visible
+                              ? visibleObstacles(m.obstacle[l], viewPixels, o.visibleRange / o.cell)
                               : m.obstacle[l];
     m.external[l] = externalEnergy(image, o.sigma[l], o.gaussianScale);
     m.freeDistance[l] = freeSpaceDistance(m.layerFree[l]);

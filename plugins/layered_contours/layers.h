@@ -32,6 +32,16 @@ struct Raster {
   double cy(double iy) const { return y0 + (iy + 0.5) * cell; }
 };
 
+/// A planar robot pose (world frame): metres, radians.
+struct Pose2 {
+  double x = 0, y = 0, yaw = 0;
+};
+
+/// A 2D point, metres (world frame).
+struct Point2 {
+  double x = 0, y = 0;
+};
+
 /// One 3D point (world frame, z = height above the floor), metres.
 struct Point3 {
   double x = 0, y = 0, z = 0;
@@ -40,7 +50,10 @@ struct Point3 {
 /// How the obstacle image I_obs of eq. 7 is made from a layer's obstacle cells.
 enum class ExternalImage {
   Cells,  ///< every obstacle cell (the paper's "binary image of the 2D obstacle map")
-  Faces   ///< only obstacle cells 8-adjacent to the layer's free space (the faces seen from it)
+  Faces,  ///< only obstacle cells 8-adjacent to the layer's free space (the faces seen from it)
+  /// only obstacle cells a horizontal ray from an acquisition position reaches first, within
+  /// `visibleRange` (the faces the robot saw; pores behind a desk's front edge are not)
+  Visible
 };
 
 /// How the Gaussian G of eq. 7 is scaled.
@@ -73,8 +86,9 @@ struct LayerOptions {
   double gridFree = 0.35;      ///< LRF grid: p(occupied) <= this is free space
   std::array<double, kLayers> sigma{4.0, 6.0, 6.0, 6.0};  ///< eq. 7 sigma per layer, pixels
   GaussianScale gaussianScale = GaussianScale::UnitSum;
-  ExternalImage externalImage = ExternalImage::Faces;
+  ExternalImage externalImage = ExternalImage::Visible;
   FreeSpace freeSpace = FreeSpace::LayerOnly;
+  double visibleRange = 3.0;  ///< ExternalImage::Visible: reach of the rays (m), the data's 3 m
 };
 
 /// The four layers' maps on one raster (the LRF grid's extent at `cell`).
@@ -95,8 +109,16 @@ struct LayerMaps {
 /// Build the layer maps. `voxels` are obstacle voxel centres (world frame, z above the floor).
 /// Throws std::invalid_argument on inconsistent options or an empty grid (the caller names the
 /// file/record/key).
+/// `viewpoints` (world frame) are the acquisition positions ExternalImage::Visible casts its rays
+/// from (that image needs at least one).
 LayerMaps buildLayerMaps(const mrpt::maps::COccupancyGridMap2D& lrf,
-                         const std::vector<Point3>& voxels, const LayerOptions& options);
+                         const std::vector<Point3>& voxels, const LayerOptions& options,
+                         const std::vector<Point2>& viewpoints = {});
+
+/// The obstacle cells that a ray from one of `viewpoints` (pixel coordinates, cell centres at
+/// integers) reaches first within `rangePixels`: 1 such cell, 0 elsewhere (CV_8U).
+cv::Mat visibleObstacles(const cv::Mat& obstacle, const std::vector<cv::Point2d>& viewpoints,
+                         double rangePixels);
 
 /// Remove 8-connected clusters of `obstacle` with fewer than `minCells` cells lying entirely in
 /// `free`. Returns the number of clusters removed and adds the cells to `cellsRemoved`.

@@ -99,10 +99,15 @@ ParamSchema LayeredContoursMapper::schema() {
       .describe("Eq. 7 Gaussian sigma in layers 1-3 (paper: 6.0 pixels)");
   s.choice("gaussian_scale", "unit_sum", {"unit_sum", "unit_peak"})
       .describe("Eq. 7 Gaussian: normalised (unit_sum) or peak 1 (not given in the paper)");
-  s.choice("external_image", "faces", {"cells", "faces"})
+  s.choice("external_image", "visible", {"cells", "faces", "visible"})
       .describe(
-          "Eq. 7 I_obs: every obstacle cell (paper), or only those adjacent to the layer's free "
-          "space");
+          "Eq. 7 I_obs: every obstacle cell (paper), those adjacent to the layer's free space "
+          "(faces), or those a horizontal ray from an acquisition position meets first "
+          "(visible)");
+  s.real("visible_range", 3.0)
+      .unitIs("m")
+      .range(0.1, 50)
+      .describe("external_image = visible: reach of the rays (the data used is within 3 m)");
   s.choice("free_space", "layer_only", {"per_layer", "combined", "layer_only"})
       .describe(
           "Eq. 9 free space of layers 1-3: cells without this layer's obstacles connected to the "
@@ -173,8 +178,11 @@ void LayeredContoursMapper::configure(const Params& p) {
               p.getReal("sigma")};
   lo.gaussianScale = p.getString("gaussian_scale") == "unit_peak" ? GaussianScale::UnitPeak
                                                                   : GaussianScale::UnitSum;
-  lo.externalImage =
-      p.getString("external_image") == "faces" ? ExternalImage::Faces : ExternalImage::Cells;
+  const std::string image = p.getString("external_image");
+  lo.externalImage = image == "faces"     ? ExternalImage::Faces
+                     : image == "visible" ? ExternalImage::Visible
+                                          : ExternalImage::Cells;
+  lo.visibleRange = p.getReal("visible_range");
   lo.freeSpace = p.getString("free_space") == "combined"
                      ? FreeSpace::Combined
                      : (p.getString("free_space") == "layer_only" ? FreeSpace::LayerOnly

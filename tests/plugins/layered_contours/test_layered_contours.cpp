@@ -64,6 +64,12 @@ Corridor makeCorridor(bool withTable = true) {
   return c;
 }
 
+std::vector<Point2> positionsOf(const std::vector<Pose2>& route) {
+  std::vector<Point2> out;
+  for (const auto& p : route) out.push_back(Point2{p.x, p.y});
+  return out;
+}
+
 double meanAbsY(const Chains& chains, const Raster& r, int side, double expected, double x0,
                 double x1) {
   double sum = 0;
@@ -135,6 +141,23 @@ TEST(LayeredContoursLayers, SmallClustersInFreeSpaceAreRemoved) {
   EXPECT_EQ(obstacle.at<unsigned char>(2, 2), 0);
 }
 
+// Only the obstacle cells a ray from a viewpoint meets first: a desk's front edge, not the pores
+// behind it, and nothing beyond the range.
+TEST(LayeredContoursLayers, VisibleObstaclesAreTheFirstCellsOnRaysFromTheViewpoints) {
+  cv::Mat obstacle(40, 60, CV_8U, cv::Scalar(0));
+  obstacle(cv::Rect(10, 20, 30, 6)).setTo(1);  // a desk top, rows 20-25
+  obstacle(cv::Rect(15, 22, 4, 2)).setTo(0);   // a pore inside it
+  obstacle(cv::Rect(55, 0, 3, 40)).setTo(1);   // a wall 35 cells east of the viewpoint
+  const cv::Mat seen = visibleObstacles(obstacle, {cv::Point2d(20, 5)}, 30.0);
+  for (int x = 12; x < 28; ++x) EXPECT_EQ(seen.at<unsigned char>(20, x), 1) << "front edge " << x;
+  EXPECT_EQ(cv::countNonZero(seen.rowRange(21, 26)), 0);  // the pore's faces are hidden
+  EXPECT_EQ(cv::countNonZero(seen.colRange(50, 60)), 0);  // the wall is out of range
+  EXPECT_EQ(cv::countNonZero(seen & (obstacle == 0)), 0);
+  // From inside an obstacle, or from no viewpoint, nothing is seen.
+  EXPECT_EQ(cv::countNonZero(visibleObstacles(obstacle, {cv::Point2d(20, 22)}, 30.0)), 0);
+  EXPECT_EQ(cv::countNonZero(visibleObstacles(obstacle, {}, 30.0)), 0);
+}
+
 TEST(LayeredContoursLayers, SmallHolesInObstaclesAreFilled) {
   cv::Mat obstacle(20, 20, CV_8U, cv::Scalar(0));
   obstacle(cv::Rect(2, 2, 10, 10)).setTo(1);
@@ -152,7 +175,7 @@ TEST(LayeredContoursLayers, VoxelsAreBinnedIntoTheirHeightBand) {
   c.voxels.push_back(Point3{5.0, 0.0, 1.7});     // above layer 3
   c.voxels.push_back(Point3{50.0, 0.0, 1.0});    // outside the grid
   c.voxels.push_back(Point3{1e30, -1e30, 1.0});  // far outside: no integer overflow
-  const LayerMaps m = buildLayerMaps(c.grid, c.voxels, LayerOptions());
+  const LayerMaps m = buildLayerMaps(c.grid, c.voxels, LayerOptions(), positionsOf(c.route));
   EXPECT_EQ(m.voxelsOutside, 4u);
   EXPECT_EQ(m.raster.nx, 240);
   EXPECT_EQ(m.raster.ny, 80);
@@ -169,7 +192,7 @@ TEST(LayeredContoursLayers, VoxelsAreBinnedIntoTheirHeightBand) {
 
 TEST(LayeredContoursInitial, StartPointsAndSegmentsOfAbout75cmOnBothSides) {
   const Corridor c = makeCorridor(false);
-  const LayerMaps m = buildLayerMaps(c.grid, c.voxels, LayerOptions());
+  const LayerMaps m = buildLayerMaps(c.grid, c.voxels, LayerOptions(), positionsOf(c.route));
   const auto chains = detectInitialSegments(m.freeSpace, m.raster, c.route, InitialOptions());
   ASSERT_EQ(chains[0].side, +1);
   ASSERT_EQ(chains[1].side, -1);
@@ -197,7 +220,7 @@ TEST(LayeredContoursInitial, StartPointsAndSegmentsOfAbout75cmOnBothSides) {
 
 TEST(LayeredContoursInitial, NoBoundaryWithinReachGivesNoPoint) {
   const Corridor c = makeCorridor(false);
-  const LayerMaps m = buildLayerMaps(c.grid, c.voxels, LayerOptions());
+  const LayerMaps m = buildLayerMaps(c.grid, c.voxels, LayerOptions(), positionsOf(c.route));
   Point2 hit;
   EXPECT_TRUE(lateralBoundary(m.freeSpace, m.raster, Pose2{5, 0, 0}, +1, 3.0, hit));
   EXPECT_FALSE(lateralBoundary(m.freeSpace, m.raster, Pose2{5, 0, 0}, +1, 0.9, hit));
@@ -248,7 +271,7 @@ TEST(LayeredContoursAcm, EachLayerSettlesOnItsOwnBoundary) {
 TEST(LayeredContoursAcm, AGreedyRoundMovesAPointOneCellTowardsLowerEnergy) {
   const Corridor c = makeCorridor(false);
   LayerOptions lo;
-  const LayerMaps m = buildLayerMaps(c.grid, c.voxels, lo);
+  const LayerMaps m = buildLayerMaps(c.grid, c.voxels, lo, positionsOf(c.route));
   AcmOptions ao;
   ActiveContours acm(m, ao);
   // One lone control point 3 cells inside the free space below the left wall.

@@ -73,11 +73,10 @@ TEST(LayeredContoursPipeline, SimulatedOfficeThroughTheHost) {
     std::printf("pipeline layer %d: %d segments, initial %.3f m, final %.3f m\n", l, nF[l], mi, mf);
     totalI += mi;
     totalF += mf;
-    // Stereo voxels are thicker and sparser than the true surfaces of the other tests: measured
-    // 0.071 / 0.115 / 0.056 / 0.070 m (layer 1's desk tops are porous; 0.065 / 0.102 / 0.047 /
-    // 0.063 before chains were split at free-space gaps); the 10 cm goal is met by layers 0, 2
-    // and 3 here, 12 cm is asserted for every layer.
-    EXPECT_LT(mf, 0.12) << "layer " << l;
+    // Issue 5's goal: under 10 cm in every layer. Measured 0.062 / 0.093 / 0.051 / 0.075 m with
+    // external_image = visible (0.071 / 0.115 / 0.056 / 0.070 with the faces adjacent to the
+    // free space: layer 1 followed the pores of the stereo desk tops behind their edges).
+    EXPECT_LT(mf, 0.10) << "layer " << l;
   }
   EXPECT_LT(totalF, totalI * 0.75);
   fs::remove_all(dir);
