@@ -23,11 +23,25 @@ std::int32_t floorBlock(std::int32_t k) {
 }
 std::int32_t ceilBlock(std::int32_t k) { return floorBlock(k + ObservationLabels::kBlock - 1); }
 
+/// One step's voxel: a saturating count of the rays crossing it, or (kMark, where only "any ray"
+/// matters: occupied_fraction 0) a plain store of the label, with no load and no dependency
+/// between lanes stepping through the same voxel.
+template <bool kMark>
+inline void bump(std::uint8_t* count, std::int64_t i, std::uint8_t value) {
+  if constexpr (kMark) {
+    count[i] = value;
+  } else {
+    std::uint8_t& c = count[i];
+    c = static_cast<std::uint8_t>(c + (c != 255));
+  }
+}
+
 /// The scalar DDA loop of one queued walk (ObservationLabels::traverse()'s loop, ending on the
 /// end voxel's index instead of its key: the same test inside the box).
+template <bool kMark>
 void walkScalar(double tx, double ty, double tz, double dx, double dy, double dz, double len,
                 std::int64_t idx, std::int64_t end, std::int64_t mx, std::int64_t my,
-                std::int64_t mz, std::uint8_t* count) {
+                std::int64_t mz, std::uint8_t* count, std::uint8_t value) {
   for (;;) {
     if (tx < ty) {
       if (tx < tz) {
@@ -42,14 +56,15 @@ void walkScalar(double tx, double ty, double tz, double dx, double dy, double dz
     }
     if (idx == end) break;
     if (std::min(std::min(tx, ty), tz) > len) break;
-    std::uint8_t& c = count[idx];
-    c = static_cast<std::uint8_t>(c + (c != 255));
+    bump<kMark>(count, idx, value);
   }
 }
 
-void walkScalar(const ObservationLabels::Walks& w, std::size_t i, std::uint8_t* count) {
-  walkScalar(w.tx[i], w.ty[i], w.tz[i], w.dx[i], w.dy[i], w.dz[i], w.len[i], w.idx[i], w.end[i],
-             w.mx[i], w.my[i], w.mz[i], count);
+template <bool kMark>
+void walkScalar(const ObservationLabels::Walks& w, std::size_t i, std::uint8_t* count,
+                std::uint8_t value) {
+  walkScalar<kMark>(w.tx[i], w.ty[i], w.tz[i], w.dx[i], w.dy[i], w.dz[i], w.len[i], w.idx[i],
+                    w.end[i], w.mx[i], w.my[i], w.mz[i], count, value);
 }
 
 #ifdef STRATA_VM_AVX2
@@ -60,11 +75,12 @@ bool hasAvx2() {
 
 /// The same walks four at a time: each lane runs walkScalar()'s steps with the same double
 /// additions and comparisons (blends instead of branches); a finished lane takes the next walk.
+template <bool kMark>
 __attribute__((target("avx2"))) void walkAvx2(const ObservationLabels::Walks& w,
-                                              std::uint8_t* count) {
+                                              std::uint8_t* count, std::uint8_t value) {
   const std::size_t n = w.size();
   if (n < 4) {
-    for (std::size_t i = 0; i < n; ++i) walkScalar(w, i, count);
+    for (std::size_t i = 0; i < n; ++i) walkScalar<kMark>(w, i, count, value);
     return;
   }
   alignas(32) double tx[4], ty[4], tz[4], dx[4], dy[4], dz[4], len[4];
@@ -109,10 +125,7 @@ __attribute__((target("avx2"))) void walkAvx2(const ObservationLabels::Walks& w,
     const int done = _mm256_movemask_pd(_mm256_or_pd(atEnd, beyond));
     _mm256_store_si256(reinterpret_cast<__m256i*>(idx), vidx);
     if (done == 0) {
-      for (int l = 0; l < 4; ++l) {
-        std::uint8_t& c = count[idx[l]];
-        c = static_cast<std::uint8_t>(c + (c != 255));
-      }
+      for (int l = 0; l < 4; ++l) bump<kMark>(count, idx[l], value);
       continue;
     }
     _mm256_store_pd(tx, vtx), _mm256_store_pd(ty, vty), _mm256_store_pd(tz, vtz);
@@ -127,16 +140,15 @@ __attribute__((target("avx2"))) void walkAvx2(const ObservationLabels::Walks& w,
           exhausted = true;
         }
       } else {
-        std::uint8_t& c = count[idx[l]];
-        c = static_cast<std::uint8_t>(c + (c != 255));
+        bump<kMark>(count, idx[l], value);
         walking |= 1 << l;
       }
     }
     if (exhausted) {  // the queue is empty: finish the other lanes one by one
       for (int l = 0; l < 4; ++l)
         if (walking & (1 << l))
-          walkScalar(tx[l], ty[l], tz[l], dx[l], dy[l], dz[l], len[l], idx[l], end[l], mx[l], my[l],
-                     mz[l], count);
+          walkScalar<kMark>(tx[l], ty[l], tz[l], dx[l], dy[l], dz[l], len[l], idx[l], end[l], mx[l],
+                            my[l], mz[l], count, value);
       return;
     }
     STRATA_VM_LOAD();
@@ -151,11 +163,12 @@ bool hasAvx512() {
 
 /// walkAvx2() in eight AVX-512 lanes, with masks instead of blends; a finished lane is refilled
 /// by masked broadcasts.
+template <bool kMark>
 __attribute__((target("avx512f"))) void walkAvx512(const ObservationLabels::Walks& w,
-                                                   std::uint8_t* count) {
+                                                   std::uint8_t* count, std::uint8_t value) {
   const std::size_t n = w.size();
   if (n < 8) {
-    for (std::size_t i = 0; i < n; ++i) walkScalar(w, i, count);
+    for (std::size_t i = 0; i < n; ++i) walkScalar<kMark>(w, i, count, value);
     return;
   }
   __m512d vtx = _mm512_loadu_pd(w.tx.data()), vty = _mm512_loadu_pd(w.ty.data()),
@@ -185,21 +198,20 @@ __attribute__((target("avx512f"))) void walkAvx512(const ObservationLabels::Walk
     const __mmask8 done = static_cast<__mmask8>(atEnd | _mm512_cmp_pd_mask(tMin, vlen, _CMP_GT_OQ));
     _mm512_store_si512(idx, vidx);
     if (done == 0) {
+      if constexpr (kMark) {
+        for (int l = 0; l < 8; ++l) count[idx[l]] = value;
+        continue;
+      }
       if (_mm512_cmpeq_epi64_mask(vidx, _mm512_set1_epi64(idx[0])) == 0xff) {
         std::uint8_t& c = count[idx[0]];  // eight increments of one voxel, saturating
         c = static_cast<std::uint8_t>(c > 247 ? 255 : c + 8);
         continue;
       }
-      for (int l = 0; l < 8; ++l) {
-        std::uint8_t& c = count[idx[l]];
-        c = static_cast<std::uint8_t>(c + (c != 255));
-      }
+      for (int l = 0; l < 8; ++l) bump<kMark>(count, idx[l], value);
       continue;
     }
-    for (unsigned m = static_cast<std::uint8_t>(~done); m; m &= m - 1) {
-      std::uint8_t& c = count[idx[__builtin_ctz(m)]];
-      c = static_cast<std::uint8_t>(c + (c != 255));
-    }
+    for (unsigned m = static_cast<std::uint8_t>(~done); m; m &= m - 1)
+      bump<kMark>(count, idx[__builtin_ctz(m)], value);
     int walking = static_cast<std::uint8_t>(~done);
     bool exhausted = false;
     for (unsigned bits = done; bits; bits &= bits - 1) {
@@ -233,8 +245,8 @@ __attribute__((target("avx512f"))) void walkAvx512(const ObservationLabels::Walk
       _mm512_store_si512(mx, vmx), _mm512_store_si512(my, vmy), _mm512_store_si512(mz, vmz);
       for (int l = 0; l < 8; ++l)
         if (walking & (1 << l))
-          walkScalar(tx[l], ty[l], tz[l], dx[l], dy[l], dz[l], len[l], idx[l], end[l], mx[l], my[l],
-                     mz[l], count);
+          walkScalar<kMark>(tx[l], ty[l], tz[l], dx[l], dy[l], dz[l], len[l], idx[l], end[l], mx[l],
+                            my[l], mz[l], count, value);
       return;
     }
   }
@@ -449,22 +461,54 @@ void ObservationLabels::label(const std::vector<MeasuredRay>& rays, const Labeli
     throw std::invalid_argument(
         "the rays of one observation span " + std::to_string(static_cast<long long>(total)) +
         " voxels, more than the limit of " + std::to_string(maxScratchVoxels));
-  labels_.resize(static_cast<std::size_t>(total));  // every entry is written below
-  occ_.assign(labels_.size(), 0);
-  free_.assign(labels_.size(), 0);
+  // occupied_fraction 0 needs no counts (any occupied ray wins, else any free one): the
+  // vector walks then store the labels themselves, free parts first
+  marks_ = fast && !(options.occupiedFraction > 0);
+  if (marks_) {
+    labels_.assign(static_cast<std::size_t>(total), kNoLabel);
+  } else {
+    labels_.resize(static_cast<std::size_t>(total));  // every entry is written below
+    occ_.assign(labels_.size(), 0);
+    free_.assign(labels_.size(), 0);
+  }
 
   if (fast) {
+    flushSegments(freeSegments_, kFree, false);
     for (const Vec3f& p : occPoints_) {
       const std::int32_t k[3] = {keyOf(p.x, inv_), keyOf(p.y, inv_), keyOf(p.z, inv_)};
       mark(indexOf(k), kOccupied);
     }
-    flushSegments(freeSegments_, kFree, false);
     flushSegments(occSegments_, kOccupied, true);
   } else {
     auto walk = [this](const Vec3f& from, const Vec3f& to, std::uint8_t label, bool includeEnd) {
       traverse(from, to, label, includeEnd);
     };
     for (const auto& r : rays) segments(r, split(r, options.occupiedSigmas, res_), walk);
+  }
+
+  const int bx = n_[0] / kBlock, by = n_[1] / kBlock, bz = n_[2] / kBlock;
+  dirty_.assign(static_cast<std::size_t>(bx) * by * bz, 0);
+  if (marks_) {  // the labels are final: note the blocks holding labels and count them
+    constexpr std::uint64_t ones = 0x0101010101010101ull;
+    std::size_t nFree = 0, nOcc = 0;
+    const std::uint8_t* const in = labels_.data();
+    for (int z = 0; z < n_[2]; ++z)
+      for (int y = 0; y < n_[1]; ++y) {
+        const std::size_t row = (static_cast<std::size_t>(z) * n_[1] + y) * n_[0];
+        std::uint8_t* dirty =
+            dirty_.data() + (static_cast<std::size_t>(z / kBlock) * by + y / kBlock) * bx;
+        for (int b = 0; b < bx; ++b) {
+          std::uint64_t w;
+          std::memcpy(&w, in + row + static_cast<std::size_t>(b) * kBlock, 8);
+          if (w == 0) continue;
+          dirty[b] = 1;
+          nFree += static_cast<std::size_t>(__builtin_popcountll(w & ones));        // kFree = 1
+          nOcc += static_cast<std::size_t>(__builtin_popcountll(w & (ones << 1)));  // kOccupied = 2
+        }
+      }
+    counts_.freeVoxels = nFree;
+    counts_.occupiedVoxels = nOcc;
+    return;
   }
 
   // labels from the counts (the occupied_fraction rule) by a table of every count pair, 8 voxels
@@ -484,8 +528,6 @@ void ObservationLabels::label(const std::vector<MeasuredRay>& rays, const Labeli
   const std::uint8_t *const rule = rule_.data(), *const occ = occ_.data(),
                             *const fre = free_.data();
   std::uint8_t* const out = labels_.data();
-  const int bx = n_[0] / kBlock, by = n_[1] / kBlock, bz = n_[2] / kBlock;
-  dirty_.assign(static_cast<std::size_t>(bx) * by * bz, 0);
   for (int z = 0; z < n_[2]; ++z)
     for (int y = 0; y < n_[1]; ++y) {
       const std::size_t row = (static_cast<std::size_t>(z) * n_[1] + y) * n_[0];
@@ -512,21 +554,23 @@ void ObservationLabels::label(const std::vector<MeasuredRay>& rays, const Labeli
   counts_.occupiedVoxels = histogram[kOccupied];
 }
 
-void ObservationLabels::flush(Walks& w, std::uint8_t* count) {
+void ObservationLabels::flush(Walks& w, std::uint8_t* target, std::uint8_t value) {
   if (w.size() == 0) return;
+  const bool markOnly = value != 0;
 #ifdef STRATA_VM_AVX2
   if (avx512_ && hasAvx512()) {
-    walkAvx512(w, count);
+    markOnly ? walkAvx512<true>(w, target, value) : walkAvx512<false>(w, target, 0);
     w.clear();
     return;
   }
   if (hasAvx2()) {
-    walkAvx2(w, count);
+    markOnly ? walkAvx2<true>(w, target, value) : walkAvx2<false>(w, target, 0);
     w.clear();
     return;
   }
 #endif
-  for (std::size_t i = 0; i < w.size(); ++i) walkScalar(w, i, count);
+  for (std::size_t i = 0; i < w.size(); ++i)
+    markOnly ? walkScalar<true>(w, i, target, value) : walkScalar<false>(w, i, target, 0);
   w.clear();
 }
 
@@ -634,7 +678,10 @@ void ObservationLabels::setupAndWalk(const Segments& q, std::size_t begin, std::
 #endif
   for (; i < n; ++i)
     prepare({q.ox[i], q.oy[i], q.oz[i]}, {q.ex[i], q.ey[i], q.ez[i]}, label, includeEnd, walks_);
-  flush(walks_, (label == kOccupied ? occ_ : free_).data());
+  if (marks_)
+    flush(walks_, labels_.data(), label);
+  else
+    flush(walks_, (label == kOccupied ? occ_ : free_).data(), 0);
 }
 
 // The reference: the DDA of octomap::OcTreeBaseImpl::computeRayKeys (Amanatides & Woo), with

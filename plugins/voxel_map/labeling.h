@@ -21,6 +21,7 @@
 /// only the blocks holding labels (`forEachBlock`).
 #pragma once
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstddef>
@@ -149,7 +150,9 @@ class ObservationLabels {
   /// the remaining walk in `walks`.
   void prepare(const Vec3f& from, const Vec3f& to, std::uint8_t label, bool includeEnd,
                Walks& walks);
-  void flush(Walks& walks, std::uint8_t* count);
+  /// Walk the queued walks: value 0 counts the rays per voxel in `target` (saturating), else
+  /// stores `value` there (marks_).
+  void flush(Walks& walks, std::uint8_t* target, std::uint8_t value);
   /// Set up and walk the queued segments (AVX2), then clear them.
   void flushSegments(Segments& segments, std::uint8_t label, bool includeEnd);
   void setupAndWalk(const Segments& segments, std::size_t begin, std::size_t end,
@@ -159,6 +162,10 @@ class ObservationLabels {
            (k[0] - k0_[0]);
   }
   void mark(std::size_t i, std::uint8_t label) {
+    if (marks_) {  // occupied wins: free marks never overwrite it
+      labels_[i] = std::max(labels_[i], label);
+      return;
+    }
     std::uint8_t& c = (label == kOccupied ? occ_ : free_)[i];
     c = static_cast<std::uint8_t>(c + (c != 255));
   }
@@ -173,6 +180,9 @@ class ObservationLabels {
   std::vector<std::uint8_t> rule_;  ///< label of (occupied count << 8 | free count)
   double ruleFraction_ = -1;        ///< occupiedFraction rule_ was made for
   bool reference_ = false, avx512_ = true;
+  /// occupied_fraction 0 (any occupied ray wins) in the vector path: the walks store labels
+  /// straight into labels_ (free walks first, then the occupied parts over them), no counts
+  bool marks_ = false;
   LabelCounts counts_;
 };
 
