@@ -7,7 +7,8 @@
 // and ours with the paper's model (uncertainty volume, plugin defaults) for reference.
 // Prints time, ratio, classification agreement (unknown / free / undecided / obstacle over the
 // voxels known to either map) and memory per mapped voxel.
-//   bench_voxel_map [observations] [ours]   ("ours": only ours, five times, for profiling)
+//   bench_voxel_map [observations] [ours]   ("ours": only ours, the first run and five more, for
+//   profiling)
 #include "office_observations.h"
 #include "voxel_mapper.h"
 
@@ -24,6 +25,8 @@
 #include <limits>
 #include <string>
 #include <unordered_map>
+
+#include <sys/resource.h>
 
 using namespace strata::voxel_map;
 
@@ -95,9 +98,12 @@ int main(int argc, char** argv) {
 
   // ---- ours ----
   VoxelMapper ours(mo);
+  rusage ru0{}, ru1{};
+  getrusage(RUSAGE_SELF, &ru0);
   double t0 = now();
   for (const auto& c : clouds) ours.insertRays(c.rays, model);
   const double tOurs = now() - t0;
+  getrusage(RUSAGE_SELF, &ru1);
 
   // DDA steps of the free parts (point model): the L1 key distance origin -> end, per ray
   double steps = 0;
@@ -111,6 +117,11 @@ int main(int argc, char** argv) {
   }
   std::printf("ray walks: %.0f M DDA steps (%.1f per point)\n", steps / 1e6, steps / points);
   if (oursOnly) {
+    std::printf(
+        "ours %.3f s (labelling %.3f, update %.3f): the first run in the process, %ld page "
+        "faults\n",
+        tOurs, ours.stats().labelSeconds, ours.stats().updateSeconds,
+        ru1.ru_minflt - ru0.ru_minflt);
     for (int rep = 0; rep < 5; ++rep) {
       VoxelMapper m(mo), p(MapperOptions{});
       const double a = now();

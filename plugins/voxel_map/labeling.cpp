@@ -253,6 +253,15 @@ __attribute__((target("avx512f"))) void walkAvx512(const ObservationLabels::Walk
 }
 #endif
 
+/// Scratch boxes differ in size between observations: grow by half again when one does not fit
+/// so that a new largest box rarely reallocates (a fresh allocation pays a page fault per 4 KB
+/// when first written, several ms per MB on a virtual machine).
+void growScratch(std::vector<std::uint8_t>& v, std::size_t size) {
+  if (size <= v.capacity()) return;
+  std::vector<std::uint8_t>().swap(v);
+  v.reserve(size + size / 2);
+}
+
 Vec3f along(const Vec3f& o, const Vec3f& d, float t) {
   return {o.x + t * d.x, o.y + t * d.y, o.z + t * d.z};
 }
@@ -265,6 +274,7 @@ Vec3f plus(const Vec3f& a, const Vec3f& b) { return {a.x + b.x, a.y + b.y, a.z +
 struct ObservationLabels::RayParts {
   Vec3f freeEnd, occBegin, occEnd, u, v;
   bool free = false, occupied = false;
+  bool point = false;  ///< occupied part = the end voxel (occBegin = occEnd = freeEnd)
   float lateral = 0;
 };
 
@@ -280,17 +290,18 @@ using Parts = ObservationLabels::RayParts;
 Parts split(const MeasuredRay& r, double k, double voxel) {
   Parts p;
   const float dx = r.end.x - r.origin.x, dy = r.end.y - r.origin.y, dz = r.end.z - r.origin.z;
-  const float range =
-      static_cast<float>(std::sqrt(static_cast<double>(dx * dx + dy * dy + dz * dz)));
+  const float sq = dx * dx + dy * dy + dz * dz;  // range > 0 exactly when sq > 0
   p.freeEnd = r.end;
-  p.free = range > 0;
+  p.free = sq > 0;
   if (!r.hit) return p;
   p.occupied = true;
   const float half = static_cast<float>(k * r.sigmaRange);
-  if (!(half > 0) || !(range > 0)) {  // point model: the end voxel only (OctoMap's)
+  if (!(half > 0) || !(sq > 0)) {  // point model: the end voxel only (OctoMap's)
     p.occBegin = p.occEnd = r.end;
+    p.point = true;
     return p;
   }
+  const float range = static_cast<float>(std::sqrt(static_cast<double>(sq)));
   const Vec3f d{dx / range, dy / range, dz / range};
   const float t0 = std::max(0.0f, range - half);
   p.freeEnd = p.occBegin = along(r.origin, d, t0);
@@ -437,7 +448,7 @@ void ObservationLabels::label(const std::vector<MeasuredRay>& rays, const Labeli
     const Parts p = split(r, options.occupiedSigmas, res_);
     grow(r.origin, 0);
     grow(p.freeEnd, 0);
-    if (p.occupied) {
+    if (p.occupied && !p.point) {
       grow(p.occBegin, p.lateral);
       grow(p.occEnd, p.lateral);
     }
@@ -464,12 +475,17 @@ void ObservationLabels::label(const std::vector<MeasuredRay>& rays, const Labeli
   // occupied_fraction 0 needs no counts (any occupied ray wins, else any free one): the
   // vector walks then store the labels themselves, free parts first
   marks_ = fast && !(options.occupiedFraction > 0);
+  const auto size = static_cast<std::size_t>(total);
   if (marks_) {
-    labels_.assign(static_cast<std::size_t>(total), kNoLabel);
+    growScratch(labels_, size);
+    labels_.assign(size, kNoLabel);
   } else {
-    labels_.resize(static_cast<std::size_t>(total));  // every entry is written below
-    occ_.assign(labels_.size(), 0);
-    free_.assign(labels_.size(), 0);
+    growScratch(labels_, size);
+    labels_.resize(size);  // every entry is written below
+    growScratch(occ_, size);
+    growScratch(free_, size);
+    occ_.assign(size, 0);
+    free_.assign(size, 0);
   }
 
   if (fast) {

@@ -8,13 +8,21 @@
 #include <immintrin.h>
 #endif
 
+#include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdlib>
 #include <cstring>
 #include <limits>
+#include <memory>
+#include <new>
 #include <stdexcept>
 #include <unordered_map>
 #include <vector>
+
+#if defined(__linux__)
+#include <sys/mman.h>
+#endif
 
 namespace strata::voxel_map {
 
@@ -132,8 +140,9 @@ class BlockStore final : public VoxelStore {
   std::size_t knownVoxels() const override { return known_; }
 
   std::size_t memoryBytes() const override {
-    // blocks + their pointers + the hash map's buckets and nodes (key, value, next, cached hash)
-    return blocks_.size() * (sizeof(Block) + sizeof(std::unique_ptr<Block>)) +
+    // the slabs (allocated, used or not) + the block pointers + the hash map's buckets and nodes
+    // (key, value, next, cached hash)
+    return slabs_.bytes() + blocks_.size() * sizeof(Block*) +
            index_.bucket_count() * sizeof(void*) +
            index_.size() *
                (sizeof(std::pair<const std::uint64_t, std::uint32_t>) + 2 * sizeof(void*));
@@ -154,18 +163,52 @@ class BlockStore final : public VoxelStore {
   float* blockAt(std::uint64_t key) {
     auto [it, inserted] = index_.try_emplace(key, static_cast<std::uint32_t>(blocks_.size()));
     if (inserted) {
-      blocks_.push_back(std::make_unique<Block>());
-      blocks_.back()->fill(std::numeric_limits<float>::quiet_NaN());
+      Block* b = slabs_.next();
+      b->fill(std::numeric_limits<float>::quiet_NaN());
+      blocks_.push_back(b);
     }
     return blocks_[it->second]->data();
   }
+
+  /// Blocks are carved from slabs that double from 64 blocks (128 KB) to 1024 (2 MB, aligned and
+  /// madvise'd for transparent huge pages where the kernel offers them: one page fault per 2 MB
+  /// instead of per 4 KB, which a virtual machine charges several microseconds for).
+  class Slabs {
+   public:
+    Block* next() {
+      if (used_ == capacity_) grow();
+      return reinterpret_cast<Block*>(slabs_.back().get()) + used_++;
+    }
+    std::size_t bytes() const { return bytes_; }
+
+   private:
+    struct Free {
+      void operator()(void* p) const { std::free(p); }
+    };
+    void grow() {
+      capacity_ = slabs_.empty() ? 64 : std::min<std::size_t>(2 * capacity_, 1024);
+      const std::size_t size = capacity_ * sizeof(Block);
+      void* p = std::aligned_alloc(size >= kHuge ? kHuge : alignof(Block), size);
+      if (!p) throw std::bad_alloc();
+#if defined(__linux__) && defined(MADV_HUGEPAGE)
+      if (size >= kHuge) madvise(p, size, MADV_HUGEPAGE);  // a hint: failure changes nothing
+#endif
+      slabs_.emplace_back(static_cast<unsigned char*>(p));
+      bytes_ += size;
+      used_ = 0;
+    }
+    static constexpr std::size_t kHuge = 2u << 20;
+    std::vector<std::unique_ptr<unsigned char[], Free>> slabs_;
+    std::size_t capacity_ = 0, used_ = 0, bytes_ = 0;
+  };
 
   Clamp clamp_;
 #ifdef STRATA_VM_STORE_AVX2
   bool avx2_ = __builtin_cpu_supports("avx2");
 #endif
   std::unordered_map<std::uint64_t, std::uint32_t> index_;
-  std::vector<std::unique_ptr<Block>> blocks_;
+  Slabs slabs_;
+  std::vector<Block*> blocks_;
   std::size_t known_ = 0;
 };
 
