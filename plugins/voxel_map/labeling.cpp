@@ -603,8 +603,9 @@ void ObservationLabels::label(const std::vector<MeasuredRay>& rays, const Labeli
           std::memcpy(&w, in + row + static_cast<std::size_t>(b) * kBlock, 8);
           if (w == 0) continue;
           dirty[b] = 1;
-          nFree += static_cast<std::size_t>(__builtin_popcountll(w & ones));        // kFree = 1
-          nOcc += static_cast<std::size_t>(__builtin_popcountll(w & (ones << 1)));  // kOccupied = 2
+          // bytes are 0, kFree = 1 or kOccupied = 2: the byte sums by one multiply each
+          nFree += static_cast<std::size_t>(((w & ones) * ones) >> 56);
+          nOcc += static_cast<std::size_t>((((w >> 1) & ones) * ones) >> 56);
         }
       }
     counts_.freeVoxels = nFree;
