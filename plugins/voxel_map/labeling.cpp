@@ -161,58 +161,107 @@ bool hasAvx512() {
   return yes;
 }
 
-/// walkAvx2() in eight AVX-512 lanes, with masks instead of blends; a finished lane is refilled
-/// by masked broadcasts.
-template <bool kMark>
-__attribute__((target("avx512f"))) void walkAvx512(const ObservationLabels::Walks& w,
-                                                   std::uint8_t* count, std::uint8_t value) {
-  const std::size_t n = w.size();
-  if (n < 8) {
-    for (std::size_t i = 0; i < n; ++i) walkScalar<kMark>(w, i, count, value);
-    return;
-  }
-  __m512d vtx = _mm512_loadu_pd(w.tx.data()), vty = _mm512_loadu_pd(w.ty.data()),
-          vtz = _mm512_loadu_pd(w.tz.data()), vdx = _mm512_loadu_pd(w.dx.data()),
-          vdy = _mm512_loadu_pd(w.dy.data()), vdz = _mm512_loadu_pd(w.dz.data()),
-          vlen = _mm512_loadu_pd(w.len.data());
-  __m512i vidx = _mm512_loadu_si512(w.idx.data()), vend = _mm512_loadu_si512(w.end.data()),
-          vmx = _mm512_loadu_si512(w.mx.data()), vmy = _mm512_loadu_si512(w.my.data()),
-          vmz = _mm512_loadu_si512(w.mz.data());
-  std::size_t next = 8;
-  alignas(64) std::int64_t idx[8];
-  for (;;) {
-    const __mmask8 cxy = _mm512_cmp_pd_mask(vtx, vty, _CMP_LT_OQ);
-    const __mmask8 cxz = _mm512_cmp_pd_mask(vtx, vtz, _CMP_LT_OQ);
-    const __mmask8 cyz = _mm512_cmp_pd_mask(vty, vtz, _CMP_LT_OQ);
+#define STRATA_VM_AVX512 __attribute__((target("avx512f"), always_inline)) inline
+
+/// Eight walks in AVX-512 lanes: each lane runs walkScalar()'s steps with the same double
+/// additions and comparisons (masks instead of branches).
+struct Lanes8 {
+  __m512d tx, ty, tz, dx, dy, dz, len;
+  __m512i idx, end, mx, my, mz;
+
+  /// Walks 0 .. 7 of `w` (it holds at least eight).
+  STRATA_VM_AVX512 explicit Lanes8(const ObservationLabels::Walks& w)
+      : tx(_mm512_loadu_pd(w.tx.data())),
+        ty(_mm512_loadu_pd(w.ty.data())),
+        tz(_mm512_loadu_pd(w.tz.data())),
+        dx(_mm512_loadu_pd(w.dx.data())),
+        dy(_mm512_loadu_pd(w.dy.data())),
+        dz(_mm512_loadu_pd(w.dz.data())),
+        len(_mm512_loadu_pd(w.len.data())),
+        idx(_mm512_loadu_si512(w.idx.data())),
+        end(_mm512_loadu_si512(w.end.data())),
+        mx(_mm512_loadu_si512(w.mx.data())),
+        my(_mm512_loadu_si512(w.my.data())),
+        mz(_mm512_loadu_si512(w.mz.data())) {}
+
+  /// One DDA step of every lane; returns the lanes whose walk is over (end voxel reached, or the
+  /// next boundary beyond the length), whose new idx must not be labelled.
+  STRATA_VM_AVX512 __mmask8 step() {
+    const __mmask8 cxy = _mm512_cmp_pd_mask(tx, ty, _CMP_LT_OQ);
+    const __mmask8 cxz = _mm512_cmp_pd_mask(tx, tz, _CMP_LT_OQ);
+    const __mmask8 cyz = _mm512_cmp_pd_mask(ty, tz, _CMP_LT_OQ);
     const __mmask8 sx = cxy & cxz;                          // tx < ty && tx < tz
     const __mmask8 sy = static_cast<__mmask8>(~cxy & cyz);  // !(tx < ty) && ty < tz
     const __mmask8 sz = static_cast<__mmask8>(~(sx | sy));
-    vtx = _mm512_mask_add_pd(vtx, sx, vtx, vdx);
-    vty = _mm512_mask_add_pd(vty, sy, vty, vdy);
-    vtz = _mm512_mask_add_pd(vtz, sz, vtz, vdz);
-    // the move of each lane's chosen axis, then one add (a short chain through vidx)
-    vidx =
-        _mm512_add_epi64(vidx, _mm512_mask_mov_epi64(_mm512_mask_mov_epi64(vmz, sx, vmx), sy, vmy));
-    const __mmask8 atEnd = _mm512_cmpeq_epi64_mask(vidx, vend);
-    const __m512d tMin = _mm512_maskz_min_pd(0xff, _mm512_maskz_min_pd(0xff, vtx, vty), vtz);
-    const __mmask8 done = static_cast<__mmask8>(atEnd | _mm512_cmp_pd_mask(tMin, vlen, _CMP_GT_OQ));
-    _mm512_store_si512(idx, vidx);
+    tx = _mm512_mask_add_pd(tx, sx, tx, dx);
+    ty = _mm512_mask_add_pd(ty, sy, ty, dy);
+    tz = _mm512_mask_add_pd(tz, sz, tz, dz);
+    // the move of each lane's chosen axis, then one add (a short chain through idx)
+    idx = _mm512_add_epi64(idx, _mm512_mask_mov_epi64(_mm512_mask_mov_epi64(mz, sx, mx), sy, my));
+    const __mmask8 atEnd = _mm512_cmpeq_epi64_mask(idx, end);
+    const __m512d tMin = _mm512_maskz_min_pd(0xff, _mm512_maskz_min_pd(0xff, tx, ty), tz);
+    return static_cast<__mmask8>(atEnd | _mm512_cmp_pd_mask(tMin, len, _CMP_GT_OQ));
+  }
+
+  /// Lane `m` (one bit) takes walk i of `w` by masked broadcasts.
+  STRATA_VM_AVX512 void refill(const ObservationLabels::Walks& w, std::size_t i, __mmask8 m) {
+    tx = _mm512_mask_mov_pd(tx, m, _mm512_set1_pd(w.tx[i]));
+    ty = _mm512_mask_mov_pd(ty, m, _mm512_set1_pd(w.ty[i]));
+    tz = _mm512_mask_mov_pd(tz, m, _mm512_set1_pd(w.tz[i]));
+    dx = _mm512_mask_mov_pd(dx, m, _mm512_set1_pd(w.dx[i]));
+    dy = _mm512_mask_mov_pd(dy, m, _mm512_set1_pd(w.dy[i]));
+    dz = _mm512_mask_mov_pd(dz, m, _mm512_set1_pd(w.dz[i]));
+    len = _mm512_mask_mov_pd(len, m, _mm512_set1_pd(w.len[i]));
+    idx = _mm512_mask_mov_epi64(idx, m, _mm512_set1_epi64(w.idx[i]));
+    end = _mm512_mask_mov_epi64(end, m, _mm512_set1_epi64(w.end[i]));
+    mx = _mm512_mask_mov_epi64(mx, m, _mm512_set1_epi64(w.mx[i]));
+    my = _mm512_mask_mov_epi64(my, m, _mm512_set1_epi64(w.my[i]));
+    mz = _mm512_mask_mov_epi64(mz, m, _mm512_set1_epi64(w.mz[i]));
+  }
+
+  /// The queue is empty: finish the lanes in `walking` one by one with the scalar walk.
+  template <bool kMark>
+  STRATA_VM_AVX512 void finish(unsigned walking, std::uint8_t* count, std::uint8_t value) const {
+    alignas(64) double t[3][8], d[3][8], l[8];
+    alignas(64) std::int64_t at[8], e[8], m[3][8];
+    _mm512_store_pd(t[0], tx), _mm512_store_pd(t[1], ty), _mm512_store_pd(t[2], tz);
+    _mm512_store_pd(d[0], dx), _mm512_store_pd(d[1], dy), _mm512_store_pd(d[2], dz);
+    _mm512_store_pd(l, len), _mm512_store_si512(at, idx), _mm512_store_si512(e, end);
+    _mm512_store_si512(m[0], mx), _mm512_store_si512(m[1], my), _mm512_store_si512(m[2], mz);
+    for (int k = 0; k < 8; ++k)
+      if (walking & (1u << k))
+        walkScalar<kMark>(t[0][k], t[1][k], t[2][k], d[0][k], d[1][k], d[2][k], l[k], at[k], e[k],
+                          m[0][k], m[1][k], m[2][k], count, value);
+  }
+};
+
+/// The counting walks in eight AVX-512 lanes; a finished lane is refilled at once.
+__attribute__((target("avx512f"))) void walkAvx512(const ObservationLabels::Walks& w,
+                                                   std::uint8_t* count) {
+  constexpr bool kCount = false;
+  const std::size_t n = w.size();
+  if (n < 8) {
+    for (std::size_t i = 0; i < n; ++i) walkScalar<kCount>(w, i, count, 0);
+    return;
+  }
+  Lanes8 v(w);
+  std::size_t next = 8;
+  alignas(64) std::int64_t idx[8];
+  for (;;) {
+    const __mmask8 done = v.step();
+    _mm512_store_si512(idx, v.idx);
     if (done == 0) {
-      if constexpr (kMark) {
-        for (int l = 0; l < 8; ++l) count[idx[l]] = value;
-        continue;
-      }
-      if (_mm512_cmpeq_epi64_mask(vidx, _mm512_set1_epi64(idx[0])) == 0xff) {
+      if (_mm512_cmpeq_epi64_mask(v.idx, _mm512_set1_epi64(idx[0])) == 0xff) {
         std::uint8_t& c = count[idx[0]];  // eight increments of one voxel, saturating
         c = static_cast<std::uint8_t>(c > 247 ? 255 : c + 8);
         continue;
       }
-      for (int l = 0; l < 8; ++l) bump<kMark>(count, idx[l], value);
+      for (int l = 0; l < 8; ++l) bump<kCount>(count, idx[l], 0);
       continue;
     }
     for (unsigned m = static_cast<std::uint8_t>(~done); m; m &= m - 1)
-      bump<kMark>(count, idx[__builtin_ctz(m)], value);
-    int walking = static_cast<std::uint8_t>(~done);
+      bump<kCount>(count, idx[__builtin_ctz(m)], 0);
+    unsigned walking = static_cast<std::uint8_t>(~done);
     bool exhausted = false;
     for (unsigned bits = done; bits; bits &= bits - 1) {
       const int l = __builtin_ctz(bits);
@@ -220,37 +269,16 @@ __attribute__((target("avx512f"))) void walkAvx512(const ObservationLabels::Walk
         exhausted = true;
         continue;
       }
-      const std::size_t i = next++;
-      const __mmask8 m = static_cast<__mmask8>(1 << l);
-      vtx = _mm512_mask_mov_pd(vtx, m, _mm512_set1_pd(w.tx[i]));
-      vty = _mm512_mask_mov_pd(vty, m, _mm512_set1_pd(w.ty[i]));
-      vtz = _mm512_mask_mov_pd(vtz, m, _mm512_set1_pd(w.tz[i]));
-      vdx = _mm512_mask_mov_pd(vdx, m, _mm512_set1_pd(w.dx[i]));
-      vdy = _mm512_mask_mov_pd(vdy, m, _mm512_set1_pd(w.dy[i]));
-      vdz = _mm512_mask_mov_pd(vdz, m, _mm512_set1_pd(w.dz[i]));
-      vlen = _mm512_mask_mov_pd(vlen, m, _mm512_set1_pd(w.len[i]));
-      vidx = _mm512_mask_mov_epi64(vidx, m, _mm512_set1_epi64(w.idx[i]));
-      vend = _mm512_mask_mov_epi64(vend, m, _mm512_set1_epi64(w.end[i]));
-      vmx = _mm512_mask_mov_epi64(vmx, m, _mm512_set1_epi64(w.mx[i]));
-      vmy = _mm512_mask_mov_epi64(vmy, m, _mm512_set1_epi64(w.my[i]));
-      vmz = _mm512_mask_mov_epi64(vmz, m, _mm512_set1_epi64(w.mz[i]));
-      walking |= 1 << l;
+      v.refill(w, next++, static_cast<__mmask8>(1 << l));
+      walking |= 1u << l;
     }
-    if (exhausted) {  // the queue is empty: finish the lanes still walking one by one
-      alignas(64) double tx[8], ty[8], tz[8], dx[8], dy[8], dz[8], len[8];
-      alignas(64) std::int64_t end[8], mx[8], my[8], mz[8];
-      _mm512_store_pd(tx, vtx), _mm512_store_pd(ty, vty), _mm512_store_pd(tz, vtz);
-      _mm512_store_pd(dx, vdx), _mm512_store_pd(dy, vdy), _mm512_store_pd(dz, vdz);
-      _mm512_store_pd(len, vlen), _mm512_store_si512(idx, vidx), _mm512_store_si512(end, vend);
-      _mm512_store_si512(mx, vmx), _mm512_store_si512(my, vmy), _mm512_store_si512(mz, vmz);
-      for (int l = 0; l < 8; ++l)
-        if (walking & (1 << l))
-          walkScalar<kMark>(tx[l], ty[l], tz[l], dx[l], dy[l], dz[l], len[l], idx[l], end[l], mx[l],
-                            my[l], mz[l], count, value);
+    if (exhausted) {
+      v.finish<kCount>(walking, count, 0);
       return;
     }
   }
 }
+
 /// walkAvx512() for walks that only mark (occupied_fraction 0): a finished lane idles (its steps
 /// store to `spare`, a byte past the box that nobody reads) until four lanes have finished, then
 /// they are refilled together, so the loop branches once per few walks rather than once per walk
@@ -266,34 +294,14 @@ __attribute__((target("avx512f"))) void walkAvx512Marks(const ObservationLabels:
     for (std::size_t i = 0; i < n; ++i) walkScalar<kMark>(w, i, count, value);
     return;
   }
-  __m512d vtx = _mm512_loadu_pd(w.tx.data()), vty = _mm512_loadu_pd(w.ty.data()),
-          vtz = _mm512_loadu_pd(w.tz.data()), vdx = _mm512_loadu_pd(w.dx.data()),
-          vdy = _mm512_loadu_pd(w.dy.data()), vdz = _mm512_loadu_pd(w.dz.data()),
-          vlen = _mm512_loadu_pd(w.len.data());
-  __m512i vidx = _mm512_loadu_si512(w.idx.data()), vend = _mm512_loadu_si512(w.end.data()),
-          vmx = _mm512_loadu_si512(w.mx.data()), vmy = _mm512_loadu_si512(w.my.data()),
-          vmz = _mm512_loadu_si512(w.mz.data());
+  Lanes8 v(w);
   const __m512i vspare = _mm512_set1_epi64(spare);
   std::size_t next = 8;
   __mmask8 idle = 0;  // lanes whose walk finished
   alignas(64) std::int64_t idx[8];
   for (;;) {
-    const __mmask8 cxy = _mm512_cmp_pd_mask(vtx, vty, _CMP_LT_OQ);
-    const __mmask8 cxz = _mm512_cmp_pd_mask(vtx, vtz, _CMP_LT_OQ);
-    const __mmask8 cyz = _mm512_cmp_pd_mask(vty, vtz, _CMP_LT_OQ);
-    const __mmask8 sx = cxy & cxz;                          // tx < ty && tx < tz
-    const __mmask8 sy = static_cast<__mmask8>(~cxy & cyz);  // !(tx < ty) && ty < tz
-    const __mmask8 sz = static_cast<__mmask8>(~(sx | sy));
-    vtx = _mm512_mask_add_pd(vtx, sx, vtx, vdx);
-    vty = _mm512_mask_add_pd(vty, sy, vty, vdy);
-    vtz = _mm512_mask_add_pd(vtz, sz, vtz, vdz);
-    // the move of each lane's chosen axis, then one add (a short chain through vidx)
-    vidx =
-        _mm512_add_epi64(vidx, _mm512_mask_mov_epi64(_mm512_mask_mov_epi64(vmz, sx, vmx), sy, vmy));
-    const __mmask8 atEnd = _mm512_cmpeq_epi64_mask(vidx, vend);
-    const __m512d tMin = _mm512_maskz_min_pd(0xff, _mm512_maskz_min_pd(0xff, vtx, vty), vtz);
-    idle |= static_cast<__mmask8>(atEnd | _mm512_cmp_pd_mask(tMin, vlen, _CMP_GT_OQ));
-    _mm512_store_si512(idx, _mm512_mask_mov_epi64(vidx, idle, vspare));
+    idle |= v.step();
+    _mm512_store_si512(idx, _mm512_mask_mov_epi64(v.idx, idle, vspare));
     for (int l = 0; l < 8; ++l) count[idx[l]] = value;
     if (__builtin_popcount(idle) < kRefillAt) continue;
     bool exhausted = false;
@@ -303,38 +311,17 @@ __attribute__((target("avx512f"))) void walkAvx512Marks(const ObservationLabels:
         exhausted = true;
         break;
       }
-      const std::size_t i = next++;
       const __mmask8 m = static_cast<__mmask8>(1 << l);
-      vtx = _mm512_mask_mov_pd(vtx, m, _mm512_set1_pd(w.tx[i]));
-      vty = _mm512_mask_mov_pd(vty, m, _mm512_set1_pd(w.ty[i]));
-      vtz = _mm512_mask_mov_pd(vtz, m, _mm512_set1_pd(w.tz[i]));
-      vdx = _mm512_mask_mov_pd(vdx, m, _mm512_set1_pd(w.dx[i]));
-      vdy = _mm512_mask_mov_pd(vdy, m, _mm512_set1_pd(w.dy[i]));
-      vdz = _mm512_mask_mov_pd(vdz, m, _mm512_set1_pd(w.dz[i]));
-      vlen = _mm512_mask_mov_pd(vlen, m, _mm512_set1_pd(w.len[i]));
-      vidx = _mm512_mask_mov_epi64(vidx, m, _mm512_set1_epi64(w.idx[i]));
-      vend = _mm512_mask_mov_epi64(vend, m, _mm512_set1_epi64(w.end[i]));
-      vmx = _mm512_mask_mov_epi64(vmx, m, _mm512_set1_epi64(w.mx[i]));
-      vmy = _mm512_mask_mov_epi64(vmy, m, _mm512_set1_epi64(w.my[i]));
-      vmz = _mm512_mask_mov_epi64(vmz, m, _mm512_set1_epi64(w.mz[i]));
+      v.refill(w, next++, m);
       idle = static_cast<__mmask8>(idle & ~m);
     }
-    if (exhausted) {  // the queue is empty: finish the lanes still walking one by one
-      const unsigned walking = static_cast<std::uint8_t>(~idle);
-      alignas(64) double tx[8], ty[8], tz[8], dx[8], dy[8], dz[8], len[8];
-      alignas(64) std::int64_t end[8], mx[8], my[8], mz[8];
-      _mm512_store_pd(tx, vtx), _mm512_store_pd(ty, vty), _mm512_store_pd(tz, vtz);
-      _mm512_store_pd(dx, vdx), _mm512_store_pd(dy, vdy), _mm512_store_pd(dz, vdz);
-      _mm512_store_pd(len, vlen), _mm512_store_si512(idx, vidx), _mm512_store_si512(end, vend);
-      _mm512_store_si512(mx, vmx), _mm512_store_si512(my, vmy), _mm512_store_si512(mz, vmz);
-      for (int l = 0; l < 8; ++l)
-        if (walking & (1u << l))
-          walkScalar<kMark>(tx[l], ty[l], tz[l], dx[l], dy[l], dz[l], len[l], idx[l], end[l], mx[l],
-                            my[l], mz[l], count, value);
+    if (exhausted) {
+      v.finish<kMark>(static_cast<std::uint8_t>(~idle), count, value);
       return;
     }
   }
 }
+#undef STRATA_VM_AVX512
 #endif
 
 /// Scratch boxes differ in size between observations: grow by half again when one does not fit
@@ -662,7 +649,7 @@ void ObservationLabels::flush(Walks& w, std::uint8_t* target, std::uint8_t value
 #ifdef STRATA_VM_AVX2
   if (avx512_ && hasAvx512()) {
     const std::int64_t spare = static_cast<std::int64_t>(n_[0]) * n_[1] * n_[2];  // the spare byte
-    markOnly ? walkAvx512Marks(w, target, value, spare) : walkAvx512<false>(w, target, 0);
+    markOnly ? walkAvx512Marks(w, target, value, spare) : walkAvx512(w, target);
     w.clear();
     return;
   }
