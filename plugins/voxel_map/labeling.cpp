@@ -548,11 +548,10 @@ void ObservationLabels::label(const std::vector<MeasuredRay>& rays, const Labeli
   marks_ = fast && !(options.occupiedFraction > 0);
   // one spare byte past the box: the AVX-512 walks' idle lanes write there
   const auto size = static_cast<std::size_t>(total) + 1;
+  growScratch(labels_, size);
   if (marks_) {
-    growScratch(labels_, size);
     labels_.assign(size, kNoLabel);
   } else {
-    growScratch(labels_, size);
     labels_.resize(size);  // every entry of the box is written below
     growScratch(occ_, size);
     growScratch(free_, size);
