@@ -67,6 +67,16 @@ double agreement(const ClassMap& a, const ClassMap& b, std::size_t* unionSize) {
   return total ? static_cast<double>(same) / total : 1.0;
 }
 
+constexpr int kBackWalkStop = 4;
+
+ClassMap classesOf(const VoxelMapper& map) {
+  ClassMap out;
+  map.store().forEachKnown([&](const VoxelKey& k, float l) {
+    out[pack(k)] = static_cast<std::uint8_t>(map.classOf(l));
+  });
+  return out;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -105,6 +115,14 @@ int main(int argc, char** argv) {
   const double tOurs = now() - t0;
   getrusage(RUSAGE_SELF, &ru1);
 
+  // ---- ours with back walks (approximate: back_walk_stop 4) ----
+  MapperOptions mb = mo;
+  mb.labeling.backWalkStop = kBackWalkStop;
+  VoxelMapper oursBack(mb);
+  t0 = now();
+  for (const auto& c : clouds) oursBack.insertRays(c.rays, model);
+  const double tOursBack = now() - t0;
+
   // DDA steps of the free parts (point model): the L1 key distance origin -> end, per ray
   double steps = 0;
   {
@@ -123,13 +141,18 @@ int main(int argc, char** argv) {
         tOurs, ours.stats().labelSeconds, ours.stats().updateSeconds,
         ru1.ru_minflt - ru0.ru_minflt);
     for (int rep = 0; rep < 5; ++rep) {
-      VoxelMapper m(mo), p(MapperOptions{});
+      VoxelMapper m(mo), back(mb), p(MapperOptions{});
       const double a = now();
       for (const auto& c : clouds) m.insertRays(c.rays, model);
       const double b = now();
+      for (const auto& c : clouds) back.insertRays(c.rays, model);
+      const double d = now();
       for (const auto& c : clouds) p.insertRays(c.rays, p.options().stereo);
-      std::printf("ours %.3f s (labelling %.3f, update %.3f), paper model %.3f s\n", b - a,
-                  m.stats().labelSeconds, m.stats().updateSeconds, now() - b);
+      std::printf(
+          "ours %.3f s (labelling %.3f, update %.3f), back walks %.3f s (labelling %.3f), paper "
+          "model %.3f s\n",
+          b - a, m.stats().labelSeconds, m.stats().updateSeconds, d - b, back.stats().labelSeconds,
+          now() - d);
     }
     return 0;
   }
@@ -189,10 +212,8 @@ int main(int argc, char** argv) {
 
   // ---- classifications ----
   const double fthr = mo.freeThreshold, othr = mo.obstacleThreshold;
-  ClassMap cOurs, cOcto, cMrpt;
-  ours.store().forEachKnown([&](const VoxelKey& k, float l) {
-    cOurs[pack(k)] = static_cast<std::uint8_t>(ours.classOf(l));
-  });
+  ClassMap cOcto, cMrpt;
+  const ClassMap cOurs = classesOf(ours), cOursBack = classesOf(oursBack);
   std::size_t octoVoxels = 0;
   const int depth = static_cast<int>(tree.getTreeDepth());
   for (auto it = tree.begin_leafs(); it != tree.end_leafs(); ++it) {
@@ -221,8 +242,9 @@ int main(int argc, char** argv) {
         const double p = 1.0 - grid.getCellFreeness(x, y, z);
         cMrpt[pack({kx0 + int(x), ky0 + int(y), kz0 + int(z)})] = classOf(p, fthr, othr);
       }
-  std::size_t uo = 0, um = 0;
+  std::size_t uo = 0, um = 0, ub = 0;
   const double agreeOcto = agreement(cOurs, cOcto, &uo);
+  const double agreeBack = agreement(cOursBack, cOcto, &ub);
   const double agreeMrpt = agreement(cOurs, cMrpt, &um);
   auto obstacles = [](const ClassMap& m) {
     std::size_t n = 0;
@@ -242,6 +264,10 @@ int main(int argc, char** argv) {
   };
   row("ours (own backend, OctoMap's point model)", tOurs, ours.store().knownVoxels(),
       obstacles(cOurs), memOurs);
+  char backName[64];
+  std::snprintf(backName, sizeof backName, "ours, back walks (back_walk_stop %d)", kBackWalkStop);
+  row(backName, tOursBack, oursBack.store().knownVoxels(), obstacles(cOursBack),
+      static_cast<double>(oursBack.store().memoryBytes()));
   row("OctoMap OcTree::insertPointCloud", tOcto, octoVoxels, obstacles(cOcto), memOcto);
   row("MRPT COccupancyGridMap3D::insertPointCloud", tMrpt, mrptKnown, obstacles(cMrpt), memMrpt);
   row("ours, paper model (plugin defaults)", tPaper, oursPaper.store().knownVoxels(),
@@ -249,6 +275,10 @@ int main(int argc, char** argv) {
   std::printf(
       "\nspeed: OctoMap / ours = %.1fx (target >= 100x), MRPT / ours = %.1fx (target >= 1x)\n",
       tOcto / tOurs, tMrpt / tOurs);
+  std::printf(
+      "back walks: OctoMap / ours = %.1fx (target >= 100x), MRPT / ours = %.1fx, agreement with "
+      "OctoMap %.4f over %zu voxels (target >= 0.99)\n",
+      tOcto / tOursBack, tMrpt / tOursBack, agreeBack, ub);
   std::printf(
       "agreement of unknown/free/undecided/obstacle: ours vs OctoMap %.4f over %zu voxels "
       "(target >= 0.99), ours vs MRPT %.4f over %zu voxels (MRPT's own update and int8 "

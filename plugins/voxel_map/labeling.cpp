@@ -67,6 +67,31 @@ void walkScalar(const ObservationLabels::Walks& w, std::size_t i, std::uint8_t* 
                     w.end[i], w.mx[i], w.my[i], w.mz[i], count, value);
 }
 
+/// A back walk (LabelingOptions::backWalkStop): walkScalar's steps, each voxel marked free
+/// unless already labelled; `stop` labelled voxels in a row end it.
+void walkBack(double tx, double ty, double tz, double dx, double dy, double dz, double len,
+              std::int64_t idx, std::int64_t end, std::int64_t mx, std::int64_t my, std::int64_t mz,
+              std::uint8_t* labels, int stop, int seen) {
+  for (;;) {  // the axis choice of walkScalar without branches (they mispredict here)
+    const bool x = tx < ty && tx < tz, y = !(tx < ty) && ty < tz, z = !x && !y;
+    idx += x ? mx : (y ? my : mz);
+    tx += x ? dx : 0.0;
+    ty += y ? dy : 0.0;
+    tz += z ? dz : 0.0;
+    if (idx == end) break;
+    if (std::min(std::min(tx, ty), tz) > len) break;
+    const std::uint8_t l = labels[idx];
+    labels[idx] = kFree;  // (the labels hold only free marks while the free walks run)
+    seen = l ? seen + 1 : 0;
+    if (seen >= stop) break;
+  }
+}
+
+void walkBack(const ObservationLabels::Walks& w, std::size_t i, std::uint8_t* labels, int stop) {
+  walkBack(w.tx[i], w.ty[i], w.tz[i], w.dx[i], w.dy[i], w.dz[i], w.len[i], w.idx[i], w.end[i],
+           w.mx[i], w.my[i], w.mz[i], labels, stop, 0);
+}
+
 #ifdef STRATA_VM_AVX2
 bool hasAvx2() {
   static const bool yes = __builtin_cpu_supports("avx2");
@@ -161,6 +186,24 @@ bool hasAvx512() {
   return yes;
 }
 
+/// indexOf(keyOf(point)) of the four points (x[i], y[i], z[i]) in the box {k0, n} (keyOf as
+/// floor(inv * double(c)), the same values; the box holds every point, so 32 bits suffice).
+__attribute__((target("avx2"))) void boxIndices4(const float* x, const float* y, const float* z,
+                                                 double inv, const std::int32_t box[6],
+                                                 std::int32_t out[4]) {
+  const __m256d vinv = _mm256_set1_pd(inv);
+  __m128i k[3];
+  const float* c[3] = {x, y, z};
+  for (int a = 0; a < 3; ++a) {
+    const __m256d v = _mm256_floor_pd(_mm256_mul_pd(vinv, _mm256_cvtps_pd(_mm_loadu_ps(c[a]))));
+    k[a] = _mm_sub_epi32(_mm256_cvttpd_epi32(v), _mm_set1_epi32(box[a]));
+  }
+  const __m128i kx = k[0], ky = k[1], kz = k[2];
+  const __m128i row = _mm_add_epi32(_mm_mullo_epi32(kz, _mm_set1_epi32(box[4])), ky);
+  _mm_storeu_si128(reinterpret_cast<__m128i*>(out),
+                   _mm_add_epi32(_mm_mullo_epi32(row, _mm_set1_epi32(box[3])), kx));
+}
+
 #define STRATA_VM_AVX512 __attribute__((target("avx512f"), always_inline)) inline
 
 /// Eight walks in AVX-512 lanes: each lane runs walkScalar()'s steps with the same double
@@ -219,9 +262,10 @@ struct Lanes8 {
     mz = _mm512_mask_mov_epi64(mz, m, _mm512_set1_epi64(w.mz[i]));
   }
 
-  /// The queue is empty: finish the lanes in `walking` one by one with the scalar walk.
-  template <bool kMark>
-  STRATA_VM_AVX512 void finish(unsigned walking, std::uint8_t* count, std::uint8_t value) const {
+  /// The queue is empty: f(lane, tx, ty, tz, dx, dy, dz, len, idx, end, mx, my, mz) for each
+  /// lane in `walking`, to finish it one by one with a scalar walk.
+  template <class F>
+  STRATA_VM_AVX512 void forEachLane(unsigned walking, F&& f) const {
     alignas(64) double t[3][8], d[3][8], l[8];
     alignas(64) std::int64_t at[8], e[8], m[3][8];
     _mm512_store_pd(t[0], tx), _mm512_store_pd(t[1], ty), _mm512_store_pd(t[2], tz);
@@ -230,8 +274,12 @@ struct Lanes8 {
     _mm512_store_si512(m[0], mx), _mm512_store_si512(m[1], my), _mm512_store_si512(m[2], mz);
     for (int k = 0; k < 8; ++k)
       if (walking & (1u << k))
-        walkScalar<kMark>(t[0][k], t[1][k], t[2][k], d[0][k], d[1][k], d[2][k], l[k], at[k], e[k],
-                          m[0][k], m[1][k], m[2][k], count, value);
+        f(k, t[0][k], t[1][k], t[2][k], d[0][k], d[1][k], d[2][k], l[k], at[k], e[k], m[0][k],
+          m[1][k], m[2][k]);
+  }
+  template <bool kMark>
+  STRATA_VM_AVX512 void finish(unsigned walking, std::uint8_t* count, std::uint8_t value) const {
+    forEachLane(walking, [&](int, auto... walk) { walkScalar<kMark>(walk..., count, value); });
   }
 };
 
@@ -317,6 +365,59 @@ __attribute__((target("avx512f"))) void walkAvx512Marks(const ObservationLabels:
     }
     if (exhausted) {
       v.finish<kMark>(static_cast<std::uint8_t>(~idle), count, value);
+      return;
+    }
+  }
+}
+/// The back walks (walkBack()) in eight AVX-512 lanes, refilled as walkAvx512Marks() does; a
+/// lane stops after `stop` voxels in a row that were labelled before it stepped there. The
+/// lanes step together, so a walk also stops on the voxels that the walks beside it in the
+/// queue marked a step earlier: the labels depend on the lane count (not on the CPU beyond it).
+__attribute__((target("avx512f"))) void walkAvx512Back(const ObservationLabels::Walks& w,
+                                                       std::uint8_t* labels, int stop,
+                                                       std::int64_t spare) {
+  constexpr int kRefillAt = 4;
+  const std::size_t n = w.size();
+  if (n < 8) {
+    for (std::size_t i = 0; i < n; ++i) walkBack(w, i, labels, stop);
+    return;
+  }
+  Lanes8 v(w);
+  const __m512i vspare = _mm512_set1_epi64(spare), one = _mm512_set1_epi64(1),
+                vstop = _mm512_set1_epi64(stop);
+  __m512i seen = _mm512_setzero_si512();
+  std::size_t next = 8;
+  __mmask8 idle = 0;  // lanes whose walk finished
+  alignas(64) std::int64_t idx[8];
+  for (;;) {
+    idle |= v.step();
+    _mm512_store_si512(idx, _mm512_mask_mov_epi64(v.idx, idle, vspare));
+    unsigned labelled = 0;
+    for (int l = 0; l < 8; ++l) {
+      labelled |= static_cast<unsigned>(labels[idx[l]] != 0) << l;
+      labels[idx[l]] = kFree;  // (only free marks while the free walks run)
+    }
+    seen = _mm512_maskz_add_epi64(static_cast<__mmask8>(labelled), seen, one);
+    idle |= _mm512_cmpge_epi64_mask(seen, vstop);
+    if (__builtin_popcount(idle) < kRefillAt) continue;
+    bool exhausted = false;
+    for (unsigned bits = idle; bits; bits &= bits - 1) {
+      const int l = __builtin_ctz(bits);
+      if (next == n) {
+        exhausted = true;
+        break;
+      }
+      const __mmask8 m = static_cast<__mmask8>(1 << l);
+      v.refill(w, next++, m);
+      seen = _mm512_mask_mov_epi64(seen, m, _mm512_setzero_si512());
+      idle = static_cast<__mmask8>(idle & ~m);
+    }
+    if (exhausted) {  // the rest one by one, from where each lane is
+      alignas(64) std::int64_t sn[8];
+      _mm512_store_si512(sn, seen);
+      v.forEachLane(static_cast<std::uint8_t>(~idle), [&](int k, auto... walk) {
+        walkBack(walk..., labels, stop, static_cast<int>(sn[k]));
+      });
       return;
     }
   }
@@ -475,30 +576,43 @@ bool ObservationLabels::vectorized() const {
 
 void ObservationLabels::label(const std::vector<MeasuredRay>& rays, const LabelingOptions& options,
                               std::size_t maxScratchVoxels) {
+  if (options.backWalkStop > 0 && options.occupiedFraction > 0)
+    throw std::invalid_argument(
+        "back walks (back_walk_stop > 0) need occupied_fraction 0: they leave the free counts "
+        "incomplete");
+  backStop_ = std::max(0, options.backWalkStop);
   res_ = options.voxel;
   inv_ = 1.0 / res_;
   counts_ = {};
   counts_.rays = rays.size();
   const bool fast = vectorized();
   freeSegments_.clear();
+  backSegments_.clear();
   occSegments_.clear();
   occPoints_.clear();
   // the segments of one ray: free part, occupied part and its four lateral copies (Fig. 3)
-  auto segments = [](const MeasuredRay& r, const Parts& p, auto&& walk) {
-    if (p.free) walk(r.origin, p.freeEnd, kFree, false);
+  // (with back walks, a hit ray's free part is walked from its end: walk(.., back = true))
+  const bool backWalks = backStop_ > 0;
+  auto segments = [backWalks](const MeasuredRay& r, const Parts& p, auto&& walk) {
+    const bool back = backWalks && r.hit;
+    if (p.free) walk(r.origin, p.freeEnd, kFree, false, back);
     if (!p.occupied) return;
-    walk(p.occBegin, p.occEnd, kOccupied, true);
+    if (back && p.free && p.point) return;  // its back walk's start voxel, marked with those
+    walk(p.occBegin, p.occEnd, kOccupied, true, false);
     if (p.lateral > 0) {
       const float l = p.lateral;
       const Vec3f offs[4] = {{l * p.u.x, l * p.u.y, l * p.u.z},
                              {-l * p.u.x, -l * p.u.y, -l * p.u.z},
                              {l * p.v.x, l * p.v.y, l * p.v.z},
                              {-l * p.v.x, -l * p.v.y, -l * p.v.z}};
-      for (const auto& o : offs) walk(plus(p.occBegin, o), plus(p.occEnd, o), kOccupied, true);
+      for (const auto& o : offs)
+        walk(plus(p.occBegin, o), plus(p.occEnd, o), kOccupied, true, false);
     }
   };
-  auto queue = [this](const Vec3f& from, const Vec3f& to, std::uint8_t label, bool) {
-    if (label == kOccupied && from.x == to.x && from.y == to.y && from.z == to.z)
+  auto queue = [this](const Vec3f& from, const Vec3f& to, std::uint8_t label, bool, bool back) {
+    if (back)
+      backSegments_.push(to, from);  // from the point towards the sensor
+    else if (label == kOccupied && from.x == to.x && from.y == to.y && from.z == to.z)
       occPoints_.push_back(to);  // the point model's end voxel: a mark, no walk
     else
       (label == kOccupied ? occSegments_ : freeSegments_).push(from, to);
@@ -559,20 +673,34 @@ void ObservationLabels::label(const std::vector<MeasuredRay>& rays, const Labeli
     free_.assign(size, 0);
   }
 
+  backStarts_.clear();
+  if (backStop_ > 0) claimed_.assign((size + 63) / 64, 0);
   if (fast) {
+    keepFirstBackWalks();
     flushSegments(freeSegments_, kFree, false);
+    flushSegments(backSegments_, kFree, true, true);
+    for (const std::size_t i : backStarts_) mark(i, kOccupied);  // the points (or volume starts)
     for (const Vec3f& p : occPoints_) {
       const std::int32_t k[3] = {keyOf(p.x, inv_), keyOf(p.y, inv_), keyOf(p.z, inv_)};
       mark(indexOf(k), kOccupied);
     }
     flushSegments(occSegments_, kOccupied, true);
   } else {
-    auto walk = [this](const Vec3f& from, const Vec3f& to, std::uint8_t label, bool includeEnd) {
-      traverse(from, to, label, includeEnd);
-    };
-    for (const auto& r : rays) segments(r, split(r, options.occupiedSigmas, res_), walk);
+    // the order of the vector path: whole free parts, back walks (ray order), occupied parts
+    for (const int pass : {0, 1, 2}) {
+      auto walk = [this, pass](const Vec3f& from, const Vec3f& to, std::uint8_t label,
+                               bool includeEnd, bool back) {
+        if (pass == 0 && label == kFree && !back) traverse(from, to, label, includeEnd);
+        if (pass == 1 && back) traverseBack(to, from);
+        if (pass == 2 && label == kOccupied) traverse(from, to, label, includeEnd);
+      };
+      for (const auto& r : rays) segments(r, split(r, options.occupiedSigmas, res_), walk);
+      if (pass == 1)
+        for (const std::size_t i : backStarts_) mark(i, kOccupied);
+    }
   }
 
+  counts_.backWalks = backStarts_.size();
   const int bx = n_[0] / kBlock, by = n_[1] / kBlock, bz = n_[2] / kBlock;
   dirty_.assign(static_cast<std::size_t>(bx) * by * bz, 0);
   if (marks_) {  // the labels are final: note the blocks holding labels and count them
@@ -642,8 +770,55 @@ void ObservationLabels::label(const std::vector<MeasuredRay>& rays, const Labeli
   counts_.occupiedVoxels = histogram[kOccupied];
 }
 
-void ObservationLabels::flush(Walks& w, std::uint8_t* target, std::uint8_t value) {
+void ObservationLabels::keepFirstBackWalks() {
+  Segments& q = backSegments_;
+  backStarts_.resize(q.size());
+  std::size_t kept = 0;
+  const std::size_t n = q.size();
+  // the start voxels' indices, four at a time where the CPU has AVX2
+  std::int32_t at[4];
+  std::size_t vectorEnd = 0;
+#ifdef STRATA_VM_AVX2
+  if (hasAvx2()) vectorEnd = n & ~std::size_t{3};
+#endif
+  for (std::size_t i = 0; i < n; ++i) {
+    std::size_t idx;
+    if (i < vectorEnd) {
+#ifdef STRATA_VM_AVX2
+      if ((i & 3) == 0) {
+        const std::int32_t box[6] = {k0_[0], k0_[1], k0_[2], n_[0], n_[1], n_[2]};
+        boxIndices4(q.ox.data() + i, q.oy.data() + i, q.oz.data() + i, inv_, box, at);
+      }
+#endif
+      idx = static_cast<std::size_t>(at[i & 3]);
+    } else {
+      const std::int32_t k[3] = {keyOf(q.ox[i], inv_), keyOf(q.oy[i], inv_), keyOf(q.oz[i], inv_)};
+      idx = indexOf(k);
+    }
+    // written in any case, kept when first (no branch: about half are repeats, at random)
+    backStarts_[kept] = idx;
+    q.ox[kept] = q.ox[i], q.oy[kept] = q.oy[i], q.oz[kept] = q.oz[i];
+    q.ex[kept] = q.ex[i], q.ey[kept] = q.ey[i], q.ez[kept] = q.ez[i];
+    kept += claim(idx);
+  }
+  backStarts_.resize(kept);
+  for (auto* v : {&q.ox, &q.oy, &q.oz, &q.ex, &q.ey, &q.ez}) v->resize(kept);
+}
+
+void ObservationLabels::flush(Walks& w, std::uint8_t* target, std::uint8_t value, bool back) {
   if (w.size() == 0) return;
+  if (back) {  // each walk stops on the voxels the earlier ones made free
+#ifdef STRATA_VM_AVX2
+    if (avx512_ && hasAvx512()) {
+      walkAvx512Back(w, target, backStop_, static_cast<std::int64_t>(n_[0]) * n_[1] * n_[2]);
+      w.clear();
+      return;
+    }
+#endif
+    for (std::size_t i = 0; i < w.size(); ++i) walkBack(w, i, target, backStop_);
+    w.clear();
+    return;
+  }
   const bool markOnly = value != 0;
 #ifdef STRATA_VM_AVX2
   if (avx512_ && hasAvx512()) {
@@ -707,12 +882,12 @@ WalkStart startWalk(const Vec3f& from, const Vec3f& to, double res, double inv) 
 }  // namespace
 
 void ObservationLabels::prepare(const Vec3f& from, const Vec3f& to, std::uint8_t label,
-                                bool includeEnd, Walks& w) {
+                                bool includeEnd, bool back, Walks& w) {
   const WalkStart s = startWalk(from, to, res_, inv_);
+  const std::size_t idx = indexOf(s.k);
   if (includeEnd) mark(indexOf(s.ke), label);  // the counts do not depend on the order
   if (s.single) return;
-  const std::size_t idx = indexOf(s.k);
-  mark(idx, label);
+  if (!back) mark(idx, label);
   const std::int64_t stride[3] = {1, n_[0], static_cast<std::int64_t>(n_[0]) * n_[1]};
   const std::size_t j = w.n++;
   w.tx[j] = s.tMax[0], w.ty[j] = s.tMax[1], w.tz[j] = s.tMax[2];
@@ -725,15 +900,15 @@ void ObservationLabels::prepare(const Vec3f& from, const Vec3f& to, std::uint8_t
   w.mz[j] = s.step[2] * stride[2];
 }
 
-void ObservationLabels::flushSegments(Segments& q, std::uint8_t label, bool includeEnd) {
+void ObservationLabels::flushSegments(Segments& q, std::uint8_t label, bool includeEnd, bool back) {
   walks_.reserve(kWalkChunk);
   for (std::size_t base = 0; base < q.size(); base += kWalkChunk)
-    setupAndWalk(q, base, std::min(q.size(), base + kWalkChunk), label, includeEnd);
+    setupAndWalk(q, base, std::min(q.size(), base + kWalkChunk), label, includeEnd, back);
   q.clear();
 }
 
 void ObservationLabels::setupAndWalk(const Segments& q, std::size_t begin, std::size_t n,
-                                     std::uint8_t label, bool includeEnd) {
+                                     std::uint8_t label, bool includeEnd, bool back) {
   std::size_t i = begin;
   walks_.clear();
 #ifdef STRATA_VM_AVX2
@@ -746,11 +921,11 @@ void ObservationLabels::setupAndWalk(const Segments& q, std::size_t begin, std::
       for (int l = 0; l < 4; ++l) {
         const std::int32_t a[3] = {k[0][l], k[1][l], k[2][l]};
         const std::int32_t b[3] = {ke[0][l], ke[1][l], ke[2][l]};
+        const std::size_t idx = indexOf(a);
         const std::size_t endIndex = indexOf(b);
         if (includeEnd) mark(endIndex, label);
         if (a[0] == b[0] && a[1] == b[1] && a[2] == b[2]) continue;
-        const std::size_t idx = indexOf(a);
-        mark(idx, label);
+        if (!back) mark(idx, label);
         const std::int64_t stride[3] = {1, box[3], static_cast<std::int64_t>(box[3]) * box[4]};
         const std::size_t j = walks_.n++;
         walks_.tx[j] = t[0][l], walks_.ty[j] = t[1][l], walks_.tz[j] = t[2][l];
@@ -766,11 +941,12 @@ void ObservationLabels::setupAndWalk(const Segments& q, std::size_t begin, std::
   }
 #endif
   for (; i < n; ++i)
-    prepare({q.ox[i], q.oy[i], q.oz[i]}, {q.ex[i], q.ey[i], q.ez[i]}, label, includeEnd, walks_);
+    prepare({q.ox[i], q.oy[i], q.oz[i]}, {q.ex[i], q.ey[i], q.ez[i]}, label, includeEnd, back,
+            walks_);
   if (marks_)
-    flush(walks_, labels_.data(), label);
+    flush(walks_, labels_.data(), label, back);
   else
-    flush(walks_, (label == kOccupied ? occ_ : free_).data(), 0);
+    flush(walks_, (label == kOccupied ? occ_ : free_).data(), 0, back);
 }
 
 // The reference: the DDA of octomap::OcTreeBaseImpl::computeRayKeys (Amanatides & Woo), with
@@ -822,6 +998,44 @@ void ObservationLabels::traverse(const Vec3f& from, const Vec3f& to, std::uint8_
     bump(idx);
   }
   if (includeEnd) mark(endIndex, label);
+}
+
+void ObservationLabels::traverseBack(const Vec3f& from, const Vec3f& to) {
+  const WalkStart s = startWalk(from, to, res_, inv_);
+  std::size_t idx = indexOf(s.k);
+  if (!claim(idx)) return;
+  backStarts_.push_back(idx);
+  const std::size_t endIndex = indexOf(s.ke);
+  mark(endIndex, kFree);
+  if (s.single) return;
+  std::uint8_t* const count = free_.data();
+  const std::ptrdiff_t stride[3] = {1, n_[0], static_cast<std::ptrdiff_t>(n_[0]) * n_[1]};
+  double tx = s.tMax[0], ty = s.tMax[1], tz = s.tMax[2];
+  const double dx = s.tDelta[0], dy = s.tDelta[1], dz = s.tDelta[2];
+  const std::ptrdiff_t mx = s.step[0] * stride[0], my = s.step[1] * stride[1],
+                       mz = s.step[2] * stride[2];
+  int seen = 0;
+  for (;;) {  // traverse()'s steps, ending on the end voxel's index as the vector path does
+    if (tx < ty) {
+      if (tx < tz) {
+        idx += mx, tx += dx;
+      } else {
+        idx += mz, tz += dz;
+      }
+    } else if (ty < tz) {
+      idx += my, ty += dy;
+    } else {
+      idx += mz, tz += dz;
+    }
+    if (idx == endIndex) break;
+    if (std::min(std::min(tx, ty), tz) > s.length) break;
+    if (count[idx]) {
+      if (++seen >= backStop_) break;
+    } else {
+      seen = 0;
+      count[idx] = 1;
+    }
+  }
 }
 
 }  // namespace strata::voxel_map

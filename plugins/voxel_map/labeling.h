@@ -60,11 +60,18 @@ struct LabelingOptions {
   /// A voxel crossed by several rays of one observation is occupied when at least this fraction
   /// of them say so (0: any of them, as OctoMap's insertPointCloud).
   double occupiedFraction = 0.6;
+  /// 0: every ray's free part is walked whole (the exact labels). n > 0: the free parts of rays
+  /// with a return are walked backwards, from the observed point towards the sensor, and stop
+  /// after n consecutive voxels that earlier rays of the observation already made free (near
+  /// the sensor many rays share every voxel). Approximate (README: "Back walks"); needs
+  /// occupiedFraction 0, since the free counts are no longer complete.
+  int backWalkStop = 0;
 };
 
 /// Counters of one labelling pass.
 struct LabelCounts {
   std::size_t rays = 0, freeVoxels = 0, occupiedVoxels = 0;
+  std::size_t backWalks = 0;  ///< back walks (one per end voxel; 0 without back_walk_stop)
 };
 
 /// The labels of one observation over a dense scratch box around it (reused between calls).
@@ -148,20 +155,32 @@ class ObservationLabels {
 
  private:
   void traverse(const Vec3f& from, const Vec3f& to, std::uint8_t label, bool includeEnd);
-  /// The set-up of traverse(): marks the first (and with includeEnd the last) voxel and queues
-  /// the remaining walk in `walks`.
-  void prepare(const Vec3f& from, const Vec3f& to, std::uint8_t label, bool includeEnd,
+  /// Back walks: keep the first queued walk from each voxel (later ones would retrace it).
+  void keepFirstBackWalks();
+  /// The reference back walk: free voxels from the one after `from`'s (the observed point's)
+  /// towards `to`'s (the sensor's, marked), stopping after backStop_ voxels already free.
+  void traverseBack(const Vec3f& from, const Vec3f& to);
+  /// The set-up of traverse(): marks the first (unless `back`) and with includeEnd the last
+  /// voxel and queues the remaining walk in `walks`.
+  void prepare(const Vec3f& from, const Vec3f& to, std::uint8_t label, bool includeEnd, bool back,
                Walks& walks);
   /// Walk the queued walks: value 0 counts the rays per voxel in `target` (saturating), else
-  /// stores `value` there (marks_).
-  void flush(Walks& walks, std::uint8_t* target, std::uint8_t value);
+  /// stores `value` there (marks_); `back`: the back walks, one by one in queue order.
+  void flush(Walks& walks, std::uint8_t* target, std::uint8_t value, bool back);
   /// Set up and walk the queued segments (AVX2), then clear them.
-  void flushSegments(Segments& segments, std::uint8_t label, bool includeEnd);
+  void flushSegments(Segments& segments, std::uint8_t label, bool includeEnd, bool back = false);
   void setupAndWalk(const Segments& segments, std::size_t begin, std::size_t end,
-                    std::uint8_t label, bool includeEnd);
+                    std::uint8_t label, bool includeEnd, bool back);
   std::size_t indexOf(const std::int32_t k[3]) const {
     return (static_cast<std::size_t>(k[2] - k0_[2]) * n_[1] + (k[1] - k0_[1])) * n_[0] +
            (k[0] - k0_[0]);
+  }
+  /// Back walks: true the first time voxel i starts one (claimed_), false after.
+  bool claim(std::size_t i) {
+    const std::uint64_t bit = std::uint64_t{1} << (i & 63);
+    const bool first = !(claimed_[i >> 6] & bit);
+    claimed_[i >> 6] |= bit;
+    return first;
   }
   void mark(std::size_t i, std::uint8_t label) {
     if (marks_) {  // occupied wins: free marks never overwrite it
@@ -177,11 +196,14 @@ class ObservationLabels {
   std::vector<std::uint8_t> labels_, occ_, free_;  ///< labels; rays per voxel (saturating)
   std::vector<std::uint8_t> dirty_;                ///< per 8^3 block of the box: any label
   Walks walks_;
-  Segments freeSegments_, occSegments_;
-  std::vector<Vec3f> occPoints_;    ///< occupied parts of a single point
+  Segments freeSegments_, backSegments_, occSegments_;  ///< backSegments_: point to sensor
+  std::vector<Vec3f> occPoints_;                        ///< occupied parts of a single point
   std::vector<std::uint8_t> rule_;  ///< label of (occupied count << 8 | free count)
   double ruleFraction_ = -1;        ///< occupiedFraction rule_ was made for
   bool reference_ = false, avx512_ = true;
+  std::vector<std::uint64_t> claimed_;   ///< back walks: a bit per voxel, a walk starts there
+  std::vector<std::size_t> backStarts_;  ///< back walks: their start voxels (occupied)
+  int backStop_ = 0;                     ///< LabelingOptions::backWalkStop of the current label()
   /// occupied_fraction 0 (any occupied ray wins) in the vector path: the walks store labels
   /// straight into labels_ (free walks first, then the occupied parts over them), no counts
   bool marks_ = false;

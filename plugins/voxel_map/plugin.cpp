@@ -37,6 +37,13 @@ ParamSchema VoxelMapPlugin::schema() {
       .describe(
           "A voxel crossed by several rays of one observation is occupied when at least this "
           "fraction of them say so (0: any, OctoMap's rule; the paper does not say)");
+  s.integer("back_walk_stop", 0)
+      .range(0, 1000)
+      .describe(
+          "0: walk every ray whole (exact labels). n: walk the free part of each ray with a "
+          "return from its point back towards the sensor and stop after n voxels in a row "
+          "that earlier rays of the observation made free (faster, approximate; needs "
+          "occupied_fraction 0)");
   s.boolean("far_points_free", false)
       .describe("Points beyond max_range clear the voxels up to it (else they are dropped)");
   s.real("prior", 0.5).range(1e-6, 1 - 1e-6).describe("P(E) of a voxel never observed (eqs. 1-2)");
@@ -117,6 +124,7 @@ void VoxelMapPlugin::configure(const Params& p) {
   options_.labeling.voxel = p.getReal("voxel");
   options_.labeling.occupiedSigmas = p.getReal("occupied_sigmas");
   options_.labeling.occupiedFraction = p.getReal("occupied_fraction");
+  options_.labeling.backWalkStop = static_cast<int>(p.getInt("back_walk_stop"));
   options_.rays.maxRange = p.getReal("max_range");
   options_.rays.farPointsFree = p.getBool("far_points_free");
   options_.rays.stereoSigmaRange = p.getReal("stereo_sigma_range");

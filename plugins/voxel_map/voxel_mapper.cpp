@@ -22,6 +22,10 @@ void MapperOptions::validate() const {
   require(labeling.occupiedSigmas >= 0, "occupied_sigmas: must be >= 0");
   require(labeling.occupiedFraction >= 0 && labeling.occupiedFraction <= 1,
           "occupied_fraction: must be in [0, 1]");
+  require(labeling.backWalkStop >= 0, "back_walk_stop: must be >= 0");
+  require(labeling.backWalkStop == 0 || labeling.occupiedFraction == 0,
+          "back_walk_stop: back walks need occupied_fraction = 0 (they leave the free counts "
+          "incomplete)");
   require(rays.maxRange > 0, "max_range: must be positive");
   require(prior > 0 && prior < 1, "prior: must be in (0, 1)");
   require(clampMin > 0 && clampMin < prior && prior < clampMax && clampMax < 1,

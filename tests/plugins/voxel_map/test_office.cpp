@@ -22,6 +22,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <iterator>
 #include <map>
 #include <set>
 #include <tuple>
@@ -301,4 +302,66 @@ TEST(Office, VectorWalksLabelLikeTheReferenceWalk) {
       }
   }
   EXPECT_GT(labelled, 5000000u);
+}
+
+TEST(Office, BackWalksStayWithinOnePercentOfTheExactMap) {
+  // OctoMap's point model with back walks (back_walk_stop 4, the benchmark's) against the exact
+  // walks over the 100 stereo observations: the classes of the final maps (the benchmark's
+  // agreement), and the labels of every 4th observation: the walks done one by one (AVX2
+  // machines, and AVX-512 for queues under eight walks) equal the reference walk bit for bit;
+  // the AVX-512 lanes step together and see the walks beside them a step early, so their labels
+  // differ from it in about 1.5 % of an observation's voxels (the maps' classes less).
+  const auto& d = office();
+  MapperOptions exact;
+  exact.labeling.occupiedSigmas = 0;
+  exact.labeling.occupiedFraction = 0;
+  MapperOptions back = exact;
+  back.labeling.backWalkStop = 4;
+  VoxelMapper a(exact), b(back);
+  ObservationLabels fast, avx2, reference;
+  avx2.allowAvx512(false);
+  reference.setReference(true);
+  std::size_t labelled = 0, sameAsReference = 0, walked = 0, rays = 0;
+  for (std::size_t i = 0; i < d.frames.size(); ++i) {
+    const auto& f = d.frames[i];
+    RayCounts c;
+    const auto stereo = stereoRays(*f.stereo, f.robot, RayOptions{}, c);
+    a.insertRays(stereo, exact.stereo);
+    b.insertRays(stereo, back.stereo);
+    walked += b.lastLabels().counts().backWalks;
+    rays += stereo.size();
+    if (i % 4) continue;
+    std::vector<std::tuple<int, int, int, int>> lf, l2, lr;
+    using Labels = std::vector<std::tuple<int, int, int, int>>;
+    auto run = [&](ObservationLabels& labels, Labels& out) {
+      labels.label(stereo, back.labeling);
+      labels.forEach([&](const VoxelKey& k, Label v) { out.emplace_back(k.x, k.y, k.z, int(v)); });
+    };
+    run(fast, lf);
+    run(avx2, l2);
+    run(reference, lr);
+    ASSERT_EQ(l2, lr) << "frame " << i;
+    std::sort(lf.begin(), lf.end());
+    std::sort(lr.begin(), lr.end());
+    std::vector<std::tuple<int, int, int, int>> same;
+    std::set_intersection(lf.begin(), lf.end(), lr.begin(), lr.end(), std::back_inserter(same));
+    labelled += std::max(lf.size(), lr.size());
+    sameAsReference += same.size();
+  }
+  std::size_t known = 0, agree = 0;
+  a.store().forEachKnown([&](const VoxelKey& k, float l) {
+    ++known;
+    agree += a.classOf(l) == b.classify(k);
+  });
+  b.store().forEachKnown(
+      [&](const VoxelKey& k, float) { known += a.classify(k) == VoxelClass::Unknown; });
+  const double agreement = double(agree) / known,
+               labelAgreement = double(sameAsReference) / labelled;
+  std::printf(
+      "back walks: %.3f of the rays walked (one per end voxel); map classes agree with the exact "
+      "walks' on %.4f of %zu voxels; AVX-512 labels agree with the reference on %.4f\n",
+      double(walked) / rays, agreement, known, labelAgreement);
+  EXPECT_GE(agreement, 0.99);       // measured 0.9955
+  EXPECT_GE(labelAgreement, 0.98);  // measured 0.986 per observation
+  EXPECT_LT(walked, rays * 2 / 3);
 }

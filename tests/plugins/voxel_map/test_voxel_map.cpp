@@ -204,6 +204,57 @@ TEST(Labeling, RayKeysAreOctomapsComputeRayKeys) {
   EXPECT_GT(compared, 10000u);
 }
 
+TEST(Labeling, BackWalksStopOnVoxelsEarlierRaysMadeFree) {
+  // Rays from the centre of voxel (0, 0, 0) in ray order: A along x to voxel (40, 0, 0); B to
+  // (40, 1, 0), crossing to y = 1 inside voxel x = 20; C to (40, 2, 0), crossing to y = 1 at
+  // x = 10 and to y = 2 at x = 30; D to C's end voxel again; E straight down to (0, 0, -40).
+  // With back_walk_stop 3, B walks back to (20, 1, 0) and stops on A's voxels, C stops on B's
+  // at (30..28, 1, 0) and so misses (10..19, 1, 0), D (which would cross to y = 2 at x = 29)
+  // is not walked, E is walked whole.
+  LabelingOptions opt;
+  opt.occupiedSigmas = 0;
+  opt.occupiedFraction = 0;
+  const Vec3f o{0.025f, 0.025f, 0.025f};
+  const std::vector<MeasuredRay> rays = {{o, {2.025f, 0.025f, 0.025f}, 0, 0, true},
+                                         {o, {2.025f, 0.075f, 0.025f}, 0, 0, true},
+                                         {o, {2.025f, 0.125f, 0.025f}, 0, 0, true},
+                                         {o, {2.03f, 0.13f, 0.03f}, 0, 0, true},
+                                         {o, {0.025f, 0.025f, -1.975f}, 0, 0, true}};
+  using Key = std::tuple<int, int, int>;
+  std::map<Key, int> expected;
+  for (int x = 0; x < 40; ++x) expected[{x, 0, 0}] = kFree;
+  for (int x = 20; x < 40; ++x) expected[{x, 1, 0}] = kFree;
+  for (int x = 30; x < 40; ++x) expected[{x, 2, 0}] = kFree;
+  for (int z = -39; z < 0; ++z) expected[{0, 0, z}] = kFree;
+  for (const Key& k : {Key{40, 0, 0}, Key{40, 1, 0}, Key{40, 2, 0}, Key{0, 0, -40}})
+    expected[k] = kOccupied;
+  auto labels = [&](ObservationLabels& l) {
+    l.label(rays, opt);
+    std::map<Key, int> got;
+    l.forEach([&](const VoxelKey& k, Label v) { got[{k.x, k.y, k.z}] = v; });
+    return got;
+  };
+  for (const bool reference : {false, true}) {
+    ObservationLabels l;
+    l.setReference(reference);
+    opt.backWalkStop = 3;
+    EXPECT_EQ(labels(l), expected) << (reference ? "reference" : "vector");
+    EXPECT_EQ(l.counts().backWalks, 4u);
+    // the exact walks also label C's part at y = 1 that B did not cross, and D's (29, 2, 0)
+    opt.backWalkStop = 0;
+    std::map<Key, int> exact = expected;
+    for (int x = 10; x < 20; ++x) exact[{x, 1, 0}] = kFree;
+    exact[{29, 2, 0}] = kFree;
+    EXPECT_EQ(labels(l), exact);
+    EXPECT_EQ(l.counts().backWalks, 0u);
+  }
+  // the paper model's occupied_fraction rule needs every ray's free count
+  opt.backWalkStop = 3;
+  opt.occupiedFraction = 0.6;
+  ObservationLabels l;
+  EXPECT_THROW(l.label(rays, opt), std::invalid_argument);
+}
+
 TEST(Labeling, VectorWalksGiveTheReferenceLabelsBitForBit) {
   // observations of many rays from one origin, as the stereo gives them: random ends, ends on
   // voxel faces and axis-parallel rays (ties in the DDA), no-return rays, range and direction
@@ -542,6 +593,15 @@ TEST(Plugin, BadDataNamesTheRecordAndBadConfigTheKey) {
   } catch (const strata::ConfigError& e) {
     EXPECT_EQ(e.key(), "stereo_p_o_e");
   }
+  try {  // back walks with the paper's occupied_fraction rule
+    strata::testing::Harness<VoxelMapPlugin> bad(Values{{"back_walk_stop", "4"}});
+    FAIL();
+  } catch (const strata::ConfigError& e) {
+    EXPECT_EQ(e.key(), "back_walk_stop");
+    EXPECT_NE(std::string(e.what()).find("occupied_fraction"), std::string::npos) << e.what();
+  }
+  EXPECT_NO_THROW((strata::testing::Harness<VoxelMapPlugin>(
+      Values{{"back_walk_stop", "4"}, {"occupied_fraction", "0"}})));
   EXPECT_THROW((strata::testing::Harness<VoxelMapPlugin>(Values{{"free_threshold", "0.9"}})),
                strata::ConfigError);
   EXPECT_THROW((strata::testing::Harness<VoxelMapPlugin>(Values{{"lrf_labels", "OMNI_POINTS"}})),
