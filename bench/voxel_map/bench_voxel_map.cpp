@@ -7,8 +7,8 @@
 // and ours with the paper's model (uncertainty volume, plugin defaults) for reference.
 // Prints time, ratio, classification agreement (unknown / free / undecided / obstacle over the
 // voxels known to either map) and memory per mapped voxel.
-//   bench_voxel_map [observations] [ours]   ("ours": only ours, the first run and five more, for
-//   profiling)
+//   bench_voxel_map [observations] [ours|back]   (for profiling: "ours" only our integrations,
+//   the first run and five more; "back" only the back walks, ten times)
 #include "office_observations.h"
 #include "voxel_mapper.h"
 
@@ -83,6 +83,7 @@ int main(int argc, char** argv) {
   const std::size_t count = argc > 1 ? std::strtoul(argv[1], nullptr, 10) : 100;
   // `ours`: only our two integrations, repeated, for profiling (no anchors, no ratios)
   const bool oursOnly = argc > 2 && std::string(argv[2]) == "ours";
+  const bool backOnly = argc > 2 && std::string(argv[2]) == "back";
   std::printf("voxel_map benchmark: %zu office observations, 5 cm voxels, single thread\n", count);
   const double tGen = now();
   const auto office =
@@ -134,6 +135,16 @@ int main(int argc, char** argv) {
                  std::abs(keyOf(r.end.z, inv) - keyOf(r.origin.z, inv));
   }
   std::printf("ray walks: %.0f M DDA steps (%.1f per point)\n", steps / 1e6, steps / points);
+  if (backOnly) {
+    for (int rep = 0; rep < 10; ++rep) {
+      VoxelMapper back(mb);
+      const double a = now();
+      for (const auto& c : clouds) back.insertRays(c.rays, model);
+      std::printf("back walks %.3f s (labelling %.3f, update %.3f)\n", now() - a,
+                  back.stats().labelSeconds, back.stats().updateSeconds);
+    }
+    return 0;
+  }
   if (oursOnly) {
     std::printf(
         "ours %.3f s (labelling %.3f, update %.3f): the first run in the process, %ld page "

@@ -212,20 +212,20 @@ struct Lanes8 {
   __m512d tx, ty, tz, dx, dy, dz, len;
   __m512i idx, end, mx, my, mz;
 
-  /// Walks 0 .. 7 of `w` (it holds at least eight).
-  STRATA_VM_AVX512 explicit Lanes8(const ObservationLabels::Walks& w)
-      : tx(_mm512_loadu_pd(w.tx.data())),
-        ty(_mm512_loadu_pd(w.ty.data())),
-        tz(_mm512_loadu_pd(w.tz.data())),
-        dx(_mm512_loadu_pd(w.dx.data())),
-        dy(_mm512_loadu_pd(w.dy.data())),
-        dz(_mm512_loadu_pd(w.dz.data())),
-        len(_mm512_loadu_pd(w.len.data())),
-        idx(_mm512_loadu_si512(w.idx.data())),
-        end(_mm512_loadu_si512(w.end.data())),
-        mx(_mm512_loadu_si512(w.mx.data())),
-        my(_mm512_loadu_si512(w.my.data())),
-        mz(_mm512_loadu_si512(w.mz.data())) {}
+  /// Walks first .. first + 7 of `w`.
+  STRATA_VM_AVX512 explicit Lanes8(const ObservationLabels::Walks& w, std::size_t first = 0)
+      : tx(_mm512_loadu_pd(w.tx.data() + first)),
+        ty(_mm512_loadu_pd(w.ty.data() + first)),
+        tz(_mm512_loadu_pd(w.tz.data() + first)),
+        dx(_mm512_loadu_pd(w.dx.data() + first)),
+        dy(_mm512_loadu_pd(w.dy.data() + first)),
+        dz(_mm512_loadu_pd(w.dz.data() + first)),
+        len(_mm512_loadu_pd(w.len.data() + first)),
+        idx(_mm512_loadu_si512(w.idx.data() + first)),
+        end(_mm512_loadu_si512(w.end.data() + first)),
+        mx(_mm512_loadu_si512(w.mx.data() + first)),
+        my(_mm512_loadu_si512(w.my.data() + first)),
+        mz(_mm512_loadu_si512(w.mz.data() + first)) {}
 
   /// One DDA step of every lane; returns the lanes whose walk is over (end voxel reached, or the
   /// next boundary beyond the length), whose new idx must not be labelled.
@@ -369,58 +369,76 @@ __attribute__((target("avx512f"))) void walkAvx512Marks(const ObservationLabels:
     }
   }
 }
-/// The back walks (walkBack()) in eight AVX-512 lanes, refilled as walkAvx512Marks() does; a
-/// lane stops after `stop` voxels in a row that were labelled before it stepped there. The
-/// lanes step together, so a walk also stops on the voxels that the walks beside it in the
-/// queue marked a step earlier: the labels depend on the lane count (not on the CPU beyond it).
-__attribute__((target("avx512f"))) void walkAvx512Back(const ObservationLabels::Walks& w,
-                                                       std::uint8_t* labels, int stop,
-                                                       std::int64_t spare) {
-  constexpr int kRefillAt = 4;
-  const std::size_t n = w.size();
-  if (n < 8) {
-    for (std::size_t i = 0; i < n; ++i) walkBack(w, i, labels, stop);
-    return;
-  }
-  Lanes8 v(w);
-  const __m512i vspare = _mm512_set1_epi64(spare), one = _mm512_set1_epi64(1),
-                vstop = _mm512_set1_epi64(stop);
-  __m512i seen = _mm512_setzero_si512();
-  std::size_t next = 8;
+/// Eight back walks (walkBack()) in AVX-512 lanes, each with its count of labelled voxels in a
+/// row; a finished lane idles (stores to `spare`) until four have finished, as in
+/// walkAvx512Marks().
+struct BackLanes8 {
+  Lanes8 v;
+  __m512i seen;
   __mmask8 idle = 0;  // lanes whose walk finished
-  alignas(64) std::int64_t idx[8];
-  for (;;) {
+
+  STRATA_VM_AVX512 BackLanes8(const ObservationLabels::Walks& w, std::size_t first)
+      : v(w, first), seen(_mm512_setzero_si512()) {}
+
+  /// One step of every lane: mark the voxels free, note which were labelled before.
+  STRATA_VM_AVX512 void step(std::uint8_t* labels, __m512i stop, __m512i spare) {
     idle |= v.step();
-    _mm512_store_si512(idx, _mm512_mask_mov_epi64(v.idx, idle, vspare));
+    alignas(64) std::int64_t idx[8];
+    _mm512_store_si512(idx, _mm512_mask_mov_epi64(v.idx, idle, spare));
     unsigned labelled = 0;
     for (int l = 0; l < 8; ++l) {
       labelled |= static_cast<unsigned>(labels[idx[l]] != 0) << l;
       labels[idx[l]] = kFree;  // (only free marks while the free walks run)
     }
-    seen = _mm512_maskz_add_epi64(static_cast<__mmask8>(labelled), seen, one);
-    idle |= _mm512_cmpge_epi64_mask(seen, vstop);
-    if (__builtin_popcount(idle) < kRefillAt) continue;
-    bool exhausted = false;
+    seen = _mm512_maskz_add_epi64(static_cast<__mmask8>(labelled), seen, _mm512_set1_epi64(1));
+    idle |= _mm512_cmpge_epi64_mask(seen, stop);
+  }
+
+  /// Four or more lanes idle: refill them from w[next..]; false when the queue ran out.
+  STRATA_VM_AVX512 bool refill(const ObservationLabels::Walks& w, std::size_t& next) {
+    if (__builtin_popcount(idle) < 4) return true;
     for (unsigned bits = idle; bits; bits &= bits - 1) {
-      const int l = __builtin_ctz(bits);
-      if (next == n) {
-        exhausted = true;
-        break;
-      }
-      const __mmask8 m = static_cast<__mmask8>(1 << l);
+      if (next == w.size()) return false;
+      const __mmask8 m = static_cast<__mmask8>(1u << __builtin_ctz(bits));
       v.refill(w, next++, m);
       seen = _mm512_mask_mov_epi64(seen, m, _mm512_setzero_si512());
       idle = static_cast<__mmask8>(idle & ~m);
     }
-    if (exhausted) {  // the rest one by one, from where each lane is
-      alignas(64) std::int64_t sn[8];
-      _mm512_store_si512(sn, seen);
-      v.forEachLane(static_cast<std::uint8_t>(~idle), [&](int k, auto... walk) {
-        walkBack(walk..., labels, stop, static_cast<int>(sn[k]));
-      });
-      return;
-    }
+    return true;
   }
+
+  /// The lanes still walking, one by one from where each is.
+  STRATA_VM_AVX512 void finish(std::uint8_t* labels, int stop) const {
+    alignas(64) std::int64_t sn[8];
+    _mm512_store_si512(sn, seen);
+    v.forEachLane(static_cast<std::uint8_t>(~idle), [&](int k, auto... walk) {
+      walkBack(walk..., labels, stop, static_cast<int>(sn[k]));
+    });
+  }
+};
+
+/// The back walks in two groups of eight AVX-512 lanes stepped in turn (one group's loads and
+/// stores wait on its step; the other's step fills the wait). The lanes step together, so a
+/// walk also stops on voxels that the walks beside it in the queue marked a step earlier: the
+/// labels differ a little from the one-by-one walks' (they do not depend on the CPU otherwise).
+__attribute__((target("avx512f"))) void walkAvx512Back(const ObservationLabels::Walks& w,
+                                                       std::uint8_t* labels, int stop,
+                                                       std::int64_t spare) {
+  const std::size_t n = w.size();
+  if (n < 16) {
+    for (std::size_t i = 0; i < n; ++i) walkBack(w, i, labels, stop);
+    return;
+  }
+  BackLanes8 a(w, 0), b(w, 8);
+  const __m512i vstop = _mm512_set1_epi64(stop), vspare = _mm512_set1_epi64(spare);
+  std::size_t next = 16;
+  for (;;) {
+    a.step(labels, vstop, vspare);
+    b.step(labels, vstop, vspare);
+    if (!a.refill(w, next) || !b.refill(w, next)) break;
+  }
+  a.finish(labels, stop);
+  b.finish(labels, stop);
 }
 #undef STRATA_VM_AVX512
 #endif
