@@ -647,15 +647,33 @@ void ObservationLabels::label(const std::vector<MeasuredRay>& rays, const Labeli
       hi[i] = std::max(hi[i], c[i] + pad);
     }
   };
-  for (const auto& r : rays) {
-    const Parts p = split(r, options.occupiedSigmas, res_);
-    grow(r.origin, 0);
-    grow(p.freeEnd, 0);
-    if (p.occupied && !p.point) {
-      grow(p.occBegin, p.lateral);
-      grow(p.occEnd, p.lateral);
+  if (fast && !(options.occupiedSigmas > 0)) {
+    // the point model's parts as split() and segments() make them, without their generality
+    // (a third of the time of a back-walk observation otherwise)
+    for (const auto& r : rays) {
+      grow(r.origin, 0);
+      grow(r.end, 0);
+      const float dx = r.end.x - r.origin.x, dy = r.end.y - r.origin.y, dz = r.end.z - r.origin.z;
+      if (dx * dx + dy * dy + dz * dz > 0) {  // split()'s test for a free part
+        if (backWalks && r.hit) {
+          backSegments_.push(r.end, r.origin);
+          continue;  // its end voxel is marked with the back walks' starts
+        }
+        freeSegments_.push(r.origin, r.end);
+      }
+      if (r.hit) occPoints_.push_back(r.end);
     }
-    if (fast) segments(r, p, queue);
+  } else {
+    for (const auto& r : rays) {
+      const Parts p = split(r, options.occupiedSigmas, res_);
+      grow(r.origin, 0);
+      grow(p.freeEnd, 0);
+      if (p.occupied && !p.point) {
+        grow(p.occBegin, p.lateral);
+        grow(p.occEnd, p.lateral);
+      }
+      if (fast) segments(r, p, queue);
+    }
   }
   if (rays.empty()) {
     n_ = {0, 0, 0};
