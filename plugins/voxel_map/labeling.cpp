@@ -569,6 +569,100 @@ __attribute__((target("avx2"))) void startWalksAvx2(const ObservationLabels::Seg
 }  // namespace
 #endif
 
+#ifdef STRATA_VM_AVX2
+namespace {
+/// indexOf() of eight keys (one __m256i per axis) in the box {k0, n}.
+__attribute__((target("avx2"))) inline __m256i boxIndex8(const __m256i (&key)[3],
+                                                         const std::int32_t box[6]) {
+  __m256i r = _mm256_sub_epi32(key[2], _mm256_set1_epi32(box[2]));
+  r = _mm256_add_epi32(_mm256_mullo_epi32(r, _mm256_set1_epi32(box[4])),
+                       _mm256_sub_epi32(key[1], _mm256_set1_epi32(box[1])));
+  return _mm256_add_epi32(_mm256_mullo_epi32(r, _mm256_set1_epi32(box[3])),
+                          _mm256_sub_epi32(key[0], _mm256_set1_epi32(box[0])));
+}
+
+/// startWalksAvx2() for segments i .. i + 7 in eight lanes (the same float and double operations
+/// in the same order) and their queueing: the walks of the lanes whose ends lie in different
+/// voxels are appended to `w` in order (compress stores). Writes the lanes' start and end voxel
+/// indices in the box {k0, n} to idx and end; returns the mask of the queued lanes.
+__attribute__((target("avx512f,avx2"))) unsigned queueWalksAvx512(
+    const ObservationLabels::Segments& q, std::size_t i, double res, double inv,
+    const std::int32_t box[6], ObservationLabels::Walks& w, std::int64_t idx[8],
+    std::int64_t end[8]) {
+  const float* o[3] = {q.ox.data() + i, q.oy.data() + i, q.oz.data() + i};
+  const float* e[3] = {q.ex.data() + i, q.ey.data() + i, q.ez.data() + i};
+  const __m512d vinv = _mm512_set1_pd(inv), vres = _mm512_set1_pd(res);
+  __m256 of[3], d[3];
+  __m256i k[3], ke[3];
+  for (int a = 0; a < 3; ++a) {
+    of[a] = _mm256_loadu_ps(o[a]);
+    const __m256 ef = _mm256_loadu_ps(e[a]);
+    constexpr int kFloor = _MM_FROUND_TO_NEG_INF | _MM_FROUND_NO_EXC;
+    k[a] = _mm512_cvttpd_epi32(
+        _mm512_roundscale_pd(_mm512_mul_pd(vinv, _mm512_cvtps_pd(of[a])), kFloor));
+    ke[a] =
+        _mm512_cvttpd_epi32(_mm512_roundscale_pd(_mm512_mul_pd(vinv, _mm512_cvtps_pd(ef)), kFloor));
+    d[a] = _mm256_sub_ps(ef, of[a]);
+  }
+  const __m256 sq =
+      _mm256_add_ps(_mm256_add_ps(_mm256_mul_ps(d[0], d[0]), _mm256_mul_ps(d[1], d[1])),
+                    _mm256_mul_ps(d[2], d[2]));
+  const __m256 length = _mm512_cvtpd_ps(_mm512_sqrt_pd(_mm512_cvtps_pd(sq)));
+  const __m512d big = _mm512_set1_pd(std::numeric_limits<double>::max());
+  const __m512d half = _mm512_set1_pd(0.5);
+  __m512d t[3], delta[3];
+  __m256i step[3];
+  for (int a = 0; a < 3; ++a) {
+    const __m256 da = _mm256_div_ps(d[a], length);
+    const __m256 pos = _mm256_cmp_ps(da, _mm256_setzero_ps(), _CMP_GT_OQ);
+    const __m256 neg = _mm256_cmp_ps(da, _mm256_setzero_ps(), _CMP_LT_OQ);
+    step[a] = _mm256_sub_epi32(_mm256_castps_si256(neg), _mm256_castps_si256(pos));
+    const __m512d sd = _mm512_cvtepi32_pd(step[a]);
+    __m512d border = _mm512_mul_pd(_mm512_add_pd(_mm512_cvtepi32_pd(k[a]), half), vres);
+    border = _mm512_add_pd(
+        border, _mm512_cvtps_pd(_mm512_cvtpd_ps(_mm512_mul_pd(_mm512_mul_pd(sd, vres), half))));
+    const __m512d tm =
+        _mm512_div_pd(_mm512_sub_pd(border, _mm512_cvtps_pd(of[a])), _mm512_cvtps_pd(da));
+    const __m256 absd = _mm256_andnot_ps(_mm256_set1_ps(-0.0f), da);
+    const __m512d td = _mm512_div_pd(vres, _mm512_cvtps_pd(absd));
+    const __mmask8 moving = static_cast<__mmask8>(_mm256_movemask_ps(_mm256_or_ps(pos, neg)));
+    t[a] = _mm512_mask_blend_pd(moving, big, tm);
+    delta[a] = _mm512_mask_blend_pd(moving, big, td);
+  }
+  // box indices (32 bits suffice: the box holds at most maxScratchVoxels) and strides
+  const __m512i vidx = _mm512_cvtepi32_epi64(boxIndex8(k, box)),
+                vend = _mm512_cvtepi32_epi64(boxIndex8(ke, box));
+  _mm512_storeu_si512(idx, vidx);
+  _mm512_storeu_si512(end, vend);
+  const __m256i same = _mm256_and_si256(
+      _mm256_and_si256(_mm256_cmpeq_epi32(k[0], ke[0]), _mm256_cmpeq_epi32(k[1], ke[1])),
+      _mm256_cmpeq_epi32(k[2], ke[2]));
+  const __mmask8 keep =
+      static_cast<__mmask8>(~_mm256_movemask_ps(_mm256_castsi256_ps(same)) & 0xff);
+  const std::size_t j = w.n;
+  _mm512_mask_compressstoreu_pd(w.tx.data() + j, keep, t[0]);
+  _mm512_mask_compressstoreu_pd(w.ty.data() + j, keep, t[1]);
+  _mm512_mask_compressstoreu_pd(w.tz.data() + j, keep, t[2]);
+  _mm512_mask_compressstoreu_pd(w.dx.data() + j, keep, delta[0]);
+  _mm512_mask_compressstoreu_pd(w.dy.data() + j, keep, delta[1]);
+  _mm512_mask_compressstoreu_pd(w.dz.data() + j, keep, delta[2]);
+  _mm512_mask_compressstoreu_pd(w.len.data() + j, keep, _mm512_cvtps_pd(length));
+  _mm512_mask_compressstoreu_epi64(w.idx.data() + j, keep, vidx);
+  _mm512_mask_compressstoreu_epi64(w.end.data() + j, keep, vend);
+  const std::int32_t strideY = box[3], strideZ = box[3] * box[4];
+  _mm512_mask_compressstoreu_epi64(w.mx.data() + j, keep, _mm512_cvtepi32_epi64(step[0]));
+  _mm512_mask_compressstoreu_epi64(
+      w.my.data() + j, keep,
+      _mm512_cvtepi32_epi64(_mm256_mullo_epi32(step[1], _mm256_set1_epi32(strideY))));
+  _mm512_mask_compressstoreu_epi64(
+      w.mz.data() + j, keep,
+      _mm512_cvtepi32_epi64(_mm256_mullo_epi32(step[2], _mm256_set1_epi32(strideZ))));
+  w.n += static_cast<std::size_t>(__builtin_popcount(keep));
+  return keep;
+}
+}  // namespace
+#endif
+
 void ObservationLabels::Walks::reserve(std::size_t capacity) {
   if (idx.size() >= capacity) return;
   for (auto* v : {&tx, &ty, &tz, &dx, &dy, &dz, &len}) v->resize(capacity);
@@ -948,6 +1042,17 @@ void ObservationLabels::setupAndWalk(const Segments& q, std::size_t begin, std::
   std::size_t i = begin;
   walks_.clear();
 #ifdef STRATA_VM_AVX2
+  if (avx512_ && hasAvx512()) {
+    const std::int32_t box[6] = {k0_[0], k0_[1], k0_[2], n_[0], n_[1], n_[2]};
+    for (; i + 8 <= n; i += 8) {
+      std::int64_t idx[8], end[8];
+      const unsigned queued = queueWalksAvx512(q, i, res_, inv_, box, walks_, idx, end);
+      for (int l = 0; l < 8; ++l) {  // the marks of prepare(), in the same order
+        if (includeEnd) mark(static_cast<std::size_t>(end[l]), label);
+        if (!back && (queued >> l & 1)) mark(static_cast<std::size_t>(idx[l]), label);
+      }
+    }
+  }
   if (hasAvx2()) {
     const std::int32_t box[6] = {k0_[0], k0_[1], k0_[2], n_[0], n_[1], n_[2]};
     for (; i + 4 <= n; i += 4) {
