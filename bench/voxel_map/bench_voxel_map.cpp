@@ -138,10 +138,15 @@ int main(int argc, char** argv) {
   if (backOnly) {
     for (int rep = 0; rep < 10; ++rep) {
       VoxelMapper back(mb);
+      rusage before{}, after{};
+      getrusage(RUSAGE_SELF, &before);
       const double a = now();
       for (const auto& c : clouds) back.insertRays(c.rays, model);
-      std::printf("back walks %.3f s (labelling %.3f, update %.3f)\n", now() - a,
-                  back.stats().labelSeconds, back.stats().updateSeconds);
+      const double b = now();
+      getrusage(RUSAGE_SELF, &after);
+      std::printf("back walks %.3f s (labelling %.3f, update %.3f), %ld page faults\n", b - a,
+                  back.stats().labelSeconds, back.stats().updateSeconds,
+                  after.ru_minflt - before.ru_minflt);
     }
     return 0;
   }
