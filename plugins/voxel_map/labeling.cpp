@@ -1143,40 +1143,18 @@ void ObservationLabels::traverse(const Vec3f& from, const Vec3f& to, std::uint8_
 
 void ObservationLabels::traverseBack(const Vec3f& from, const Vec3f& to) {
   const WalkStart s = startWalk(from, to, res_, inv_);
-  std::size_t idx = indexOf(s.k);
+  const std::size_t idx = indexOf(s.k);
   if (!claim(idx)) return;
   backStarts_.push_back(idx);
   const std::size_t endIndex = indexOf(s.ke);
   mark(endIndex, kFree);
   if (s.single) return;
-  std::uint8_t* const count = free_.data();
-  const std::ptrdiff_t stride[3] = {1, n_[0], static_cast<std::ptrdiff_t>(n_[0]) * n_[1]};
-  double tx = s.tMax[0], ty = s.tMax[1], tz = s.tMax[2];
-  const double dx = s.tDelta[0], dy = s.tDelta[1], dz = s.tDelta[2];
-  const std::ptrdiff_t mx = s.step[0] * stride[0], my = s.step[1] * stride[1],
-                       mz = s.step[2] * stride[2];
-  int seen = 0;
-  for (;;) {  // traverse()'s steps, ending on the end voxel's index as the vector path does
-    if (tx < ty) {
-      if (tx < tz) {
-        idx += mx, tx += dx;
-      } else {
-        idx += mz, tz += dz;
-      }
-    } else if (ty < tz) {
-      idx += my, ty += dy;
-    } else {
-      idx += mz, tz += dz;
-    }
-    if (idx == endIndex) break;
-    if (std::min(std::min(tx, ty), tz) > s.length) break;
-    if (count[idx]) {
-      if (++seen >= backStop_) break;
-    } else {
-      seen = 0;
-      count[idx] = 1;
-    }
-  }
+  const std::int64_t stride[3] = {1, n_[0], static_cast<std::int64_t>(n_[0]) * n_[1]};
+  // the vector path's back walk (a free count of 1 is its free mark)
+  walkBack(s.tMax[0], s.tMax[1], s.tMax[2], s.tDelta[0], s.tDelta[1], s.tDelta[2], s.length,
+           static_cast<std::int64_t>(idx), static_cast<std::int64_t>(endIndex),
+           s.step[0] * stride[0], s.step[1] * stride[1], s.step[2] * stride[2], free_.data(),
+           backStop_, 0);
 }
 
 }  // namespace strata::voxel_map
