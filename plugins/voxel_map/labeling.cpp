@@ -370,8 +370,9 @@ __attribute__((target("avx512f"))) void walkAvx512Marks(const ObservationLabels:
   }
 }
 /// Eight back walks (walkBack()) in AVX-512 lanes, each with its count of labelled voxels in a
-/// row; a finished lane idles (stores to `spare`) until four have finished, as in
-/// walkAvx512Marks().
+/// row; a finished lane idles (stores to `spare`) until two have finished, as in
+/// walkAvx512Marks() (which waits for four; the back walks are short: two measured 10-15 %
+/// faster here than four or one).
 struct BackLanes8 {
   Lanes8 v;
   __m512i seen;
@@ -394,9 +395,9 @@ struct BackLanes8 {
     idle |= _mm512_cmpge_epi64_mask(seen, stop);
   }
 
-  /// Four or more lanes idle: refill them from w[next..]; false when the queue ran out.
+  /// Two or more lanes idle: refill them from w[next..]; false when the queue ran out.
   STRATA_VM_AVX512 bool refill(const ObservationLabels::Walks& w, std::size_t& next) {
-    if (__builtin_popcount(idle) < 4) return true;
+    if (__builtin_popcount(idle) < 2) return true;
     for (unsigned bits = idle; bits; bits &= bits - 1) {
       if (next == w.size()) return false;
       const __mmask8 m = static_cast<__mmask8>(1u << __builtin_ctz(bits));
