@@ -74,6 +74,36 @@ __attribute__((target("avx2"))) int updateRowAvx2(float* v, const std::uint8_t* 
   _mm256_storeu_ps(v, _mm256_blendv_ps(old, y, labelled));
   return fresh;
 }
+
+/// updateRowAvx2() on the 8 rows of one block slice (rows `row` bytes apart in the label box,
+/// 64 floats) in AVX-512, 16 voxels at a time: the same float operations.
+__attribute__((target("avx512f,avx512bw"))) int updateSliceAvx512(float* v,
+                                                                  const std::uint8_t* labels,
+                                                                  std::size_t row, float fre,
+                                                                  float occ, const Clamp& c) {
+  alignas(64) std::uint64_t words[8];
+  for (int y = 0; y < 8; ++y) std::memcpy(&words[y], labels + y * row, 8);
+  const __m512i l = _mm512_load_si512(words);
+  const __mmask64 isFree = _mm512_cmpeq_epi8_mask(l, _mm512_set1_epi8(kFree));
+  const __mmask64 isOcc = _mm512_cmpeq_epi8_mask(l, _mm512_set1_epi8(kOccupied));
+  const __m512 hi = _mm512_set1_ps(c.hi), lo = _mm512_set1_ps(c.lo);
+  int fresh = 0;
+  for (int q = 0; q < 4; ++q) {
+    const auto occupied = static_cast<__mmask16>(isOcc >> (16 * q));
+    const auto labelled = static_cast<__mmask16>((isFree | isOcc) >> (16 * q));
+    if (!labelled) continue;
+    const __m512 old = _mm512_loadu_ps(v + 16 * q);
+    const __mmask16 never = _mm512_cmp_ps_mask(old, old, _CMP_UNORD_Q);
+    fresh += __builtin_popcount(static_cast<unsigned>(never & labelled));
+    const __m512 x = _mm512_mask_mov_ps(old, never, _mm512_set1_ps(c.prior));
+    __m512 y =
+        _mm512_add_ps(x, _mm512_mask_mov_ps(_mm512_set1_ps(fre), occupied, _mm512_set1_ps(occ)));
+    y = _mm512_mask_mov_ps(y, _mm512_cmp_ps_mask(y, hi, _CMP_GT_OQ), hi);
+    y = _mm512_mask_mov_ps(y, _mm512_cmp_ps_mask(y, lo, _CMP_LT_OQ), lo);
+    _mm512_mask_storeu_ps(v + 16 * q, labelled, y);
+  }
+  return fresh;
+}
 #endif
 
 class BlockStore final : public VoxelStore {
@@ -91,6 +121,25 @@ class BlockStore final : public VoxelStore {
     labels.forEachBlock([&](const VoxelKey& origin, const std::uint8_t* labels, std::size_t row,
                             std::size_t slice) {
       float* block = nullptr;
+#ifdef STRATA_VM_STORE_AVX2
+      if (avx512_) {  // a block slice (8 rows) at a time
+        for (int z = 0; z < kBlockSide; ++z) {
+          const std::uint8_t* l = labels + z * slice;
+          std::uint64_t any = 0;
+          for (int y = 0; y < kBlockSide; ++y) {
+            std::uint64_t word;
+            std::memcpy(&word, l + y * row, 8);
+            any |= word;
+          }
+          if (any == 0) continue;
+          if (!block)
+            block = blockAt(packBlock(blockOf(origin.x), blockOf(origin.y), blockOf(origin.z)));
+          known_ +=
+              updateSliceAvx512(block + z * kBlockSide * kBlockSide, l, row, fre, occ, clamp_);
+        }
+        return;
+      }
+#endif
       for (int z = 0; z < kBlockSide; ++z)
         for (int y = 0; y < kBlockSide; ++y) {
           const std::uint8_t* l = labels + z * slice + y * row;
@@ -205,6 +254,7 @@ class BlockStore final : public VoxelStore {
   Clamp clamp_;
 #ifdef STRATA_VM_STORE_AVX2
   bool avx2_ = __builtin_cpu_supports("avx2");
+  bool avx512_ = __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512bw");
 #endif
   std::unordered_map<std::uint64_t, std::uint32_t> index_;
   Slabs slabs_;
