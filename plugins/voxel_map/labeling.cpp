@@ -67,8 +67,9 @@ void walkScalar(const ObservationLabels::Walks& w, std::size_t i, std::uint8_t* 
                     w.end[i], w.mx[i], w.my[i], w.mz[i], count, value);
 }
 
-/// A back walk (LabelingOptions::backWalkStop): walkScalar's steps, each voxel marked free
-/// unless already labelled; `stop` labelled voxels in a row end it.
+/// A back walk (LabelingOptions::backWalkStop): walkScalar's steps, each voxel marked free (the
+/// labels hold only free marks while the free walks run); `stop` voxels in a row that were
+/// labelled before end it. `seen`: such voxels just before the start.
 void walkBack(double tx, double ty, double tz, double dx, double dy, double dz, double len,
               std::int64_t idx, std::int64_t end, std::int64_t mx, std::int64_t my, std::int64_t mz,
               std::uint8_t* labels, int stop, int seen) {

@@ -63,7 +63,9 @@ struct LabelingOptions {
   /// 0: every ray's free part is walked whole (the exact labels). n > 0: the free parts of rays
   /// with a return are walked backwards, from the observed point towards the sensor, and stop
   /// after n consecutive voxels that earlier rays of the observation already made free (near
-  /// the sensor many rays share every voxel). Approximate (README: "Back walks"); needs
+  /// the sensor many rays share every voxel); a ray whose free part starts in the voxel where an
+  /// earlier one's did (its end voxel) is not walked again, whatever its origin (one origin
+  /// per observation, as the sensors give). Approximate (README: "Back walks"); needs
   /// occupiedFraction 0, since the free counts are no longer complete.
   int backWalkStop = 0;
 };
