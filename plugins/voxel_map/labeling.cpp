@@ -574,6 +574,8 @@ __attribute__((target("avx2"))) void startWalksAvx2(const ObservationLabels::Seg
 #ifdef STRATA_VM_AVX2
 namespace {
 /// indexOf() of eight keys (one __m256i per axis) in the box {k0, n}.
+/// (queueWalksAvx512 uses the maskz_ forms with all lanes: GCC 12 warns about the undefined
+/// pass-through of the plain ones.)
 __attribute__((target("avx2"))) inline __m256i boxIndex8(const __m256i (&key)[3],
                                                          const std::int32_t box[6]) {
   __m256i r = _mm256_sub_epi32(key[2], _mm256_set1_epi32(box[2]));
@@ -600,16 +602,19 @@ __attribute__((target("avx512f,avx2"))) unsigned queueWalksAvx512(
     of[a] = _mm256_loadu_ps(o[a]);
     const __m256 ef = _mm256_loadu_ps(e[a]);
     constexpr int kFloor = _MM_FROUND_TO_NEG_INF | _MM_FROUND_NO_EXC;
-    k[a] = _mm512_cvttpd_epi32(
-        _mm512_roundscale_pd(_mm512_mul_pd(vinv, _mm512_cvtps_pd(of[a])), kFloor));
-    ke[a] =
-        _mm512_cvttpd_epi32(_mm512_roundscale_pd(_mm512_mul_pd(vinv, _mm512_cvtps_pd(ef)), kFloor));
+    k[a] = _mm512_maskz_cvttpd_epi32(
+        0xff, _mm512_maskz_roundscale_pd(
+                  0xff, _mm512_mul_pd(vinv, _mm512_maskz_cvtps_pd(0xff, of[a])), kFloor));
+    ke[a] = _mm512_maskz_cvttpd_epi32(
+        0xff, _mm512_maskz_roundscale_pd(0xff, _mm512_mul_pd(vinv, _mm512_maskz_cvtps_pd(0xff, ef)),
+                                         kFloor));
     d[a] = _mm256_sub_ps(ef, of[a]);
   }
   const __m256 sq =
       _mm256_add_ps(_mm256_add_ps(_mm256_mul_ps(d[0], d[0]), _mm256_mul_ps(d[1], d[1])),
                     _mm256_mul_ps(d[2], d[2]));
-  const __m256 length = _mm512_cvtpd_ps(_mm512_sqrt_pd(_mm512_cvtps_pd(sq)));
+  const __m256 length =
+      _mm512_maskz_cvtpd_ps(0xff, _mm512_maskz_sqrt_pd(0xff, _mm512_maskz_cvtps_pd(0xff, sq)));
   const __m512d big = _mm512_set1_pd(std::numeric_limits<double>::max());
   const __m512d half = _mm512_set1_pd(0.5);
   __m512d t[3], delta[3];
@@ -619,21 +624,23 @@ __attribute__((target("avx512f,avx2"))) unsigned queueWalksAvx512(
     const __m256 pos = _mm256_cmp_ps(da, _mm256_setzero_ps(), _CMP_GT_OQ);
     const __m256 neg = _mm256_cmp_ps(da, _mm256_setzero_ps(), _CMP_LT_OQ);
     step[a] = _mm256_sub_epi32(_mm256_castps_si256(neg), _mm256_castps_si256(pos));
-    const __m512d sd = _mm512_cvtepi32_pd(step[a]);
-    __m512d border = _mm512_mul_pd(_mm512_add_pd(_mm512_cvtepi32_pd(k[a]), half), vres);
+    const __m512d sd = _mm512_maskz_cvtepi32_pd(0xff, step[a]);
+    __m512d border = _mm512_mul_pd(_mm512_add_pd(_mm512_maskz_cvtepi32_pd(0xff, k[a]), half), vres);
     border = _mm512_add_pd(
-        border, _mm512_cvtps_pd(_mm512_cvtpd_ps(_mm512_mul_pd(_mm512_mul_pd(sd, vres), half))));
-    const __m512d tm =
-        _mm512_div_pd(_mm512_sub_pd(border, _mm512_cvtps_pd(of[a])), _mm512_cvtps_pd(da));
+        border,
+        _mm512_maskz_cvtps_pd(
+            0xff, _mm512_maskz_cvtpd_ps(0xff, _mm512_mul_pd(_mm512_mul_pd(sd, vres), half))));
+    const __m512d tm = _mm512_div_pd(_mm512_sub_pd(border, _mm512_maskz_cvtps_pd(0xff, of[a])),
+                                     _mm512_maskz_cvtps_pd(0xff, da));
     const __m256 absd = _mm256_andnot_ps(_mm256_set1_ps(-0.0f), da);
-    const __m512d td = _mm512_div_pd(vres, _mm512_cvtps_pd(absd));
+    const __m512d td = _mm512_div_pd(vres, _mm512_maskz_cvtps_pd(0xff, absd));
     const __mmask8 moving = static_cast<__mmask8>(_mm256_movemask_ps(_mm256_or_ps(pos, neg)));
     t[a] = _mm512_mask_blend_pd(moving, big, tm);
     delta[a] = _mm512_mask_blend_pd(moving, big, td);
   }
   // box indices (32 bits suffice: the box holds at most maxScratchVoxels) and strides
-  const __m512i vidx = _mm512_cvtepi32_epi64(boxIndex8(k, box)),
-                vend = _mm512_cvtepi32_epi64(boxIndex8(ke, box));
+  const __m512i vidx = _mm512_maskz_cvtepi32_epi64(0xff, boxIndex8(k, box)),
+                vend = _mm512_maskz_cvtepi32_epi64(0xff, boxIndex8(ke, box));
   _mm512_storeu_si512(idx, vidx);
   _mm512_storeu_si512(end, vend);
   const __m256i same = _mm256_and_si256(
@@ -648,17 +655,18 @@ __attribute__((target("avx512f,avx2"))) unsigned queueWalksAvx512(
   _mm512_mask_compressstoreu_pd(w.dx.data() + j, keep, delta[0]);
   _mm512_mask_compressstoreu_pd(w.dy.data() + j, keep, delta[1]);
   _mm512_mask_compressstoreu_pd(w.dz.data() + j, keep, delta[2]);
-  _mm512_mask_compressstoreu_pd(w.len.data() + j, keep, _mm512_cvtps_pd(length));
+  _mm512_mask_compressstoreu_pd(w.len.data() + j, keep, _mm512_maskz_cvtps_pd(0xff, length));
   _mm512_mask_compressstoreu_epi64(w.idx.data() + j, keep, vidx);
   _mm512_mask_compressstoreu_epi64(w.end.data() + j, keep, vend);
   const std::int32_t strideY = box[3], strideZ = box[3] * box[4];
-  _mm512_mask_compressstoreu_epi64(w.mx.data() + j, keep, _mm512_cvtepi32_epi64(step[0]));
+  _mm512_mask_compressstoreu_epi64(w.mx.data() + j, keep,
+                                   _mm512_maskz_cvtepi32_epi64(0xff, step[0]));
   _mm512_mask_compressstoreu_epi64(
       w.my.data() + j, keep,
-      _mm512_cvtepi32_epi64(_mm256_mullo_epi32(step[1], _mm256_set1_epi32(strideY))));
+      _mm512_maskz_cvtepi32_epi64(0xff, _mm256_mullo_epi32(step[1], _mm256_set1_epi32(strideY))));
   _mm512_mask_compressstoreu_epi64(
       w.mz.data() + j, keep,
-      _mm512_cvtepi32_epi64(_mm256_mullo_epi32(step[2], _mm256_set1_epi32(strideZ))));
+      _mm512_maskz_cvtepi32_epi64(0xff, _mm256_mullo_epi32(step[2], _mm256_set1_epi32(strideZ))));
   w.n += static_cast<std::size_t>(__builtin_popcount(keep));
   return keep;
 }
