@@ -912,34 +912,31 @@ void ObservationLabels::label(const std::vector<MeasuredRay>& rays, const Labeli
 
 void ObservationLabels::keepFirstBackWalks() {
   Segments& q = backSegments_;
-  backStarts_.resize(q.size());
-  std::size_t kept = 0;
   const std::size_t n = q.size();
-  // the start voxels' indices, four at a time where the CPU has AVX2
-  std::int32_t at[4];
-  std::size_t vectorEnd = 0;
-#ifdef STRATA_VM_AVX2
-  if (hasAvx2()) vectorEnd = n & ~std::size_t{3};
-#endif
-  for (std::size_t i = 0; i < n; ++i) {
-    std::size_t idx;
-    if (i < vectorEnd) {
-#ifdef STRATA_VM_AVX2
-      if ((i & 3) == 0) {
-        const std::int32_t box[6] = {k0_[0], k0_[1], k0_[2], n_[0], n_[1], n_[2]};
-        boxIndices4(q.ox.data() + i, q.oy.data() + i, q.oz.data() + i, inv_, box, at);
-      }
-#endif
-      idx = static_cast<std::size_t>(at[i & 3]);
-    } else {
-      const std::int32_t k[3] = {keyOf(q.ox[i], inv_), keyOf(q.oy[i], inv_), keyOf(q.oz[i], inv_)};
-      idx = indexOf(k);
-    }
-    // written in any case, kept when first (no branch: about half are repeats, at random)
+  backStarts_.resize(n);
+  std::size_t kept = 0;
+  // segment i starts in voxel idx: written in any case, kept when first (no branch: about half
+  // are repeats, at random)
+  auto keep = [&](std::size_t i, std::size_t idx) {
     backStarts_[kept] = idx;
     q.ox[kept] = q.ox[i], q.oy[kept] = q.oy[i], q.oz[kept] = q.oz[i];
     q.ex[kept] = q.ex[i], q.ey[kept] = q.ey[i], q.ez[kept] = q.ez[i];
     kept += claim(idx);
+  };
+  std::size_t i = 0;
+#ifdef STRATA_VM_AVX2
+  if (hasAvx2()) {  // the start voxels' indices four at a time
+    const std::int32_t box[6] = {k0_[0], k0_[1], k0_[2], n_[0], n_[1], n_[2]};
+    for (; i + 4 <= n; i += 4) {
+      std::int32_t at[4];
+      boxIndices4(q.ox.data() + i, q.oy.data() + i, q.oz.data() + i, inv_, box, at);
+      for (int l = 0; l < 4; ++l) keep(i + l, static_cast<std::size_t>(at[l]));
+    }
+  }
+#endif
+  for (; i < n; ++i) {
+    const std::int32_t k[3] = {keyOf(q.ox[i], inv_), keyOf(q.oy[i], inv_), keyOf(q.oz[i], inv_)};
+    keep(i, indexOf(k));
   }
   backStarts_.resize(kept);
   for (auto* v : {&q.ox, &q.oy, &q.oz, &q.ex, &q.ey, &q.ez}) v->resize(kept);
