@@ -27,6 +27,9 @@ struct StereoNoise {
   double noMatch = 0.10;         ///< fraction of pixels without a match (range 0)
   double falseMatch = 0.02;      ///< fraction with a wrong range, uniform in [0.3, 1.5 r] m
   double maxRange = 15.0;        ///< farther true ranges give no match (m)
+  /// Points at their true range and direction (no error drawn); the sigmas are reported as
+  /// above: the map's model is unchanged, only its input is perfect.
+  bool exactPoints = false;
 };
 
 struct OfficeFrame {

@@ -192,6 +192,33 @@ Scores score(const VoxelMapper& map, const testdata::OfficeData& d,
   return s;
 }
 
+/// The system test's exact score (tests/system/test_indoor_system.cpp): every voxel the map
+/// knows is judged; recall over the truly occupied voxels it knows. A surface on a voxel face
+/// makes both voxels beside it truly occupied, and a point falls in one of them.
+struct StrictScores {
+  double precision = 0, recall = 0;
+};
+StrictScores strictScore(const VoxelMapper& map, const strata::sim_world::VoxelGrid& truth) {
+  const double r = map.options().labeling.voxel;
+  const std::int32_t k0[3] = {static_cast<std::int32_t>(std::lround(truth.origin.x / r)),
+                              static_cast<std::int32_t>(std::lround(truth.origin.y / r)),
+                              static_cast<std::int32_t>(std::lround(truth.origin.z / r))};
+  std::size_t obstacles = 0, good = 0, trueKnown = 0;
+  map.store().forEachKnown([&](const VoxelKey& k, float l) {
+    const int x = k.x - k0[0], y = k.y - k0[1], z = k.z - k0[2];
+    const bool occ = x >= 0 && y >= 0 && z >= 0 && x < truth.nx && y < truth.ny && z < truth.nz &&
+                     truth.at(x, y, z) != strata::sim_world::kNone;
+    const bool obstacle = map.classOf(l) == VoxelClass::Obstacle;
+    obstacles += obstacle;
+    good += obstacle && occ;
+    trueKnown += occ;
+  });
+  StrictScores s;
+  s.precision = obstacles ? static_cast<double>(good) / obstacles : 0;
+  s.recall = trueKnown ? static_cast<double>(good) / trueKnown : 0;
+  return s;
+}
+
 strata::sim_world::VoxelGrid truthAround(const testdata::OfficeData& d, double voxel,
                                          double reach) {
   strata::sim_world::Aabb region;
@@ -239,11 +266,44 @@ TEST(Office, ObstacleVoxelsAgainstTrueOccupancy) {
   std::printf("  labelling %.3f s, update %.3f s; %zu stereo points used, %zu beyond range\n",
               map.stats().labelSeconds, map.stats().updateSeconds, map.stats().stereo.used,
               map.stats().stereo.beyondRange);
+  const StrictScores strict = strictScore(map, truth);
+  std::printf("  scored as the system test: precision %.3f, recall %.3f\n", strict.precision,
+              strict.recall);
   EXPECT_GE(s.precision, 0.90);
   EXPECT_GE(s.recall, 0.80);
   EXPECT_GT(s.obstacles, 10000u);
 
   // the same observations in the OctoMap backend: the same map
+}
+
+// The same 100 positions with every stereo point at its true range and direction (the sigmas
+// reported, the LRF and the map's model as above): what the map's model reaches on perfect
+// stereo, in both scores. Measured: precision 0.898 / recall 0.940 over the surface elements
+// seen; precision 0.912 / recall 0.796 in the system test's exact score. What the model loses
+// there: the uncertainty volume (eqs. 1-2 with Fig. 3's occupied extent of a point) reaches
+// into the free voxels before a surface, and a surface on a voxel face (the office's floor,
+// walls and ceiling) makes both voxels beside it truly occupied while its points fall in one.
+// (With zero sigmas, the point model, it is 0.991 / 0.528 exact: the free rays that graze a
+// face-aligned floor clear the voxels its points fall in.)
+TEST(Office, PerfectPointsBoundTheScores) {
+  testdata::StereoNoise perfect;
+  perfect.exactPoints = true;
+  perfect.falseMatch = 0;
+  const auto d = testdata::makeOffice(STRATA_WORLDS_DIR "/office.world", 1, 100, perfect, 11);
+  MapperOptions o;  // the plugin's defaults
+  const VoxelMapper map = build(o, d, nullptr);
+  const auto truth = truthAround(d, o.labeling.voxel, o.rays.maxRange + 0.5);
+  const KeySet observed = observedRegion(d, o.labeling.voxel, o.rays.maxRange, truth);
+  const Scores s = score(map, d, truth, observed);
+  const StrictScores strict = strictScore(map, truth);
+  std::printf(
+      "perfect stereo points: precision %.3f, recall %.3f of %zu surface elements; scored as the "
+      "system test: precision %.3f, recall %.3f\n",
+      s.precision, s.recall, s.observedSurface, strict.precision, strict.recall);
+  EXPECT_GE(s.precision, 0.87);
+  EXPECT_GE(s.recall, 0.91);
+  EXPECT_GE(strict.precision, 0.88);
+  EXPECT_GE(strict.recall, 0.77);
 }
 
 TEST(Office, BothBackendsBuildTheSameMap) {
