@@ -31,7 +31,9 @@ const ParamSchema& pipelineSchema() {
     s.labels("mappers", "").describe("mapper instances, fed each localized frame in order");
     s.labels("planners", "").describe("planner instances, run after the mappers finalize");
     s.string("output", "runs/run")
-        .describe("run folder (relative to the working directory); -o overrides it");
+        .describe(
+            "run folder (relative to the config file's folder); -o (relative to the working "
+            "directory) overrides it");
     s.labels("plugin_path", "").describe("extra folders searched for plugin libraries (last)");
     s.integer("seed", 1).min(0).describe("seed handed to every plugin, for determinism");
     s.choice("pose_source", "auto", {"auto", "localizer", "ground_truth", "odometry"})

@@ -145,8 +145,14 @@ void Host::checkProducts() const {
 }
 
 std::string Host::prepareRunFolder() {
-  const std::string dir =
-      options_.outputDir.empty() ? config_.pipeline.getString("output") : options_.outputDir;
+  // -o is the command line's (relative to the working directory); the config's key, like every
+  // path in a config, is relative to the config file's folder
+  std::string dir = options_.outputDir;
+  if (dir.empty()) {
+    fs::path p(config_.pipeline.getString("output"));
+    if (p.is_relative() && !config_.baseDir.empty()) p = fs::path(config_.baseDir) / p;
+    dir = p.lexically_normal().string();
+  }
   std::error_code ec;
   if (fs::exists(dir, ec)) {
     if (!fs::is_directory(dir, ec)) throw OutputError(dir, "exists and is not a folder");

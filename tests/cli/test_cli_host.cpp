@@ -92,6 +92,20 @@ TEST_F(CliHost, RunWritesRunFolder) {
   EXPECT_NE(readFile(dir_ + "/run/frames.csv").find("index,timestamp"), std::string::npos);
 }
 
+// The config's `output` is relative to the config file's folder, like its other paths (a model
+// run and the localization run reading its model agree from any working directory); -o is
+// relative to the working directory.
+TEST_F(CliHost, OutputKeyIsRelativeToTheConfigAndDashOToTheWorkingDirectory) {
+  fs::create_directories(dir_ + "/cwd");
+  const auto r = runStrata("run ../pipeline.ini --quiet", kEnv, dir_ + "/cwd");
+  ASSERT_EQ(r.exitCode, 0) << r.err;
+  EXPECT_TRUE(fs::exists(dir_ + "/run/run.json"));
+  EXPECT_FALSE(fs::exists(dir_ + "/cwd/run"));
+  const auto o = runStrata("run ../pipeline.ini --quiet -o here", kEnv, dir_ + "/cwd");
+  ASSERT_EQ(o.exitCode, 0) << o.err;
+  EXPECT_TRUE(fs::exists(dir_ + "/cwd/here/run.json"));
+}
+
 TEST_F(CliHost, GroundTruthMetricsInRunJson) {
   ASSERT_EQ(run("run pipeline.ini --quiet --set src.ground_truth=true").exitCode, 0);
   const auto j = runJson(dir_ + "/run");

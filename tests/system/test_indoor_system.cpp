@@ -122,11 +122,11 @@ VoxelScores scoreVoxels(const octomap::OcTree& tree, const World& world) {
 }
 
 // What the pipeline reaches on the simulated office (measured; asserted so a regression fails).
-constexpr double kVoxelPrecisionFloor = 0.73;  // measured 0.756 (issue goal 0.90: not met)
-constexpr double kVoxelRecallFloor = 0.62;     // measured 0.645 (issue goal 0.80: not met)
+constexpr double kVoxelPrecisionFloor = 0.76;  // measured 0.788 (issue goal 0.90: not met)
+constexpr double kVoxelRecallFloor = 0.645;    // measured 0.668 (issue goal 0.80: not met)
 
 // Table I of the indoor paper: candidates / kept after geometry -> success rate (%). Measured
-// 89.3 / 95.7 / 91.4 / 96.4 (issue: above the paper in every row and >= 95 in 100/20: met).
+// 95.7 / 98.6 / 97.9 / 97.9 (issue: above the paper in every row and >= 95 in 100/20: met).
 void checkTable1(const nlohmann::json& report) {
   struct Row {
     int candidates, kept;
