@@ -38,6 +38,22 @@ struct Scores {
   std::size_t obstacles = 0, judged = 0, observedSurface = 0;
 };
 
+/// The truth grid in map keys: the key of its first voxel (the grid is aligned to the voxels).
+struct TruthKeys {
+  const strata::sim_world::VoxelGrid& grid;
+  std::int32_t k0[3];
+  TruthKeys(const strata::sim_world::VoxelGrid& g, double voxel)
+      : grid(g),
+        k0{static_cast<std::int32_t>(std::lround(g.origin.x / voxel)),
+           static_cast<std::int32_t>(std::lround(g.origin.y / voxel)),
+           static_cast<std::int32_t>(std::lround(g.origin.z / voxel))} {}
+  bool occupied(const VoxelKey& k) const {
+    const int x = k.x - k0[0], y = k.y - k0[1], z = k.z - k0[2];
+    if (x < 0 || y < 0 || z < 0 || x >= grid.nx || y >= grid.ny || z >= grid.nz) return false;
+    return grid.at(x, y, z) != strata::sim_world::kNone;
+  }
+};
+
 /// Voxel keys as a flag per voxel of the truth grid.
 struct KeySet {
   const strata::sim_world::VoxelGrid* grid = nullptr;
@@ -66,9 +82,8 @@ KeySet observedRegion(const testdata::OfficeData& d, double voxel, double maxRan
                       const strata::sim_world::VoxelGrid& truth) {
   KeySet out;
   out.grid = &truth;
-  out.k0[0] = static_cast<std::int32_t>(std::lround(truth.origin.x / voxel));
-  out.k0[1] = static_cast<std::int32_t>(std::lround(truth.origin.y / voxel));
-  out.k0[2] = static_cast<std::int32_t>(std::lround(truth.origin.z / voxel));
+  const TruthKeys keys(truth, voxel);
+  std::copy(std::begin(keys.k0), std::end(keys.k0), out.k0);
   out.flag.assign(truth.cls.size(), 0);
   ObservationLabels labels;
   LabelingOptions lo;
@@ -116,19 +131,12 @@ const testdata::OfficeData& office() {
 Scores score(const VoxelMapper& map, const testdata::OfficeData& d,
              const strata::sim_world::VoxelGrid& truth, const KeySet& observed) {
   const double r = map.options().labeling.voxel;
-  const std::int32_t k0[3] = {static_cast<std::int32_t>(std::lround(truth.origin.x / r)),
-                              static_cast<std::int32_t>(std::lround(truth.origin.y / r)),
-                              static_cast<std::int32_t>(std::lround(truth.origin.z / r))};
-  auto occupied = [&](const VoxelKey& k) {
-    const int x = k.x - k0[0], y = k.y - k0[1], z = k.z - k0[2];
-    if (x < 0 || y < 0 || z < 0 || x >= truth.nx || y >= truth.ny || z >= truth.nz) return false;
-    return truth.at(x, y, z) != strata::sim_world::kNone;
-  };
+  const TruthKeys keys(truth, r);
   Scores s;
   const auto obstacles = map.obstacles();
   std::size_t good = 0, judged = 0, goodAll = 0;
   for (const auto& k : obstacles) {
-    const bool occ = occupied(k);
+    const bool occ = keys.occupied(k);
     goodAll += occ;
     if (!observed.count(k.x, k.y, k.z)) continue;
     ++judged;
@@ -155,7 +163,7 @@ Scores score(const VoxelMapper& map, const testdata::OfficeData& d,
     for (int a = lo[0]; a <= hi[0]; ++a)
       for (int b = lo[1]; b <= hi[1]; ++b)
         for (int e = lo[2]; e <= hi[2]; ++e)
-          if (occupied({a, b, e})) element.push_back({a, b, e});
+          if (keys.occupied({a, b, e})) element.push_back({a, b, e});
     if (!element.empty()) surface.insert(element);
   };
   const auto& cam = d.rig.camera;
@@ -199,15 +207,10 @@ struct StrictScores {
   double precision = 0, recall = 0;
 };
 StrictScores strictScore(const VoxelMapper& map, const strata::sim_world::VoxelGrid& truth) {
-  const double r = map.options().labeling.voxel;
-  const std::int32_t k0[3] = {static_cast<std::int32_t>(std::lround(truth.origin.x / r)),
-                              static_cast<std::int32_t>(std::lround(truth.origin.y / r)),
-                              static_cast<std::int32_t>(std::lround(truth.origin.z / r))};
+  const TruthKeys keys(truth, map.options().labeling.voxel);
   std::size_t obstacles = 0, good = 0, trueKnown = 0;
   map.store().forEachKnown([&](const VoxelKey& k, float l) {
-    const int x = k.x - k0[0], y = k.y - k0[1], z = k.z - k0[2];
-    const bool occ = x >= 0 && y >= 0 && z >= 0 && x < truth.nx && y < truth.ny && z < truth.nz &&
-                     truth.at(x, y, z) != strata::sim_world::kNone;
+    const bool occ = keys.occupied(k);
     const bool obstacle = map.classOf(l) == VoxelClass::Obstacle;
     obstacles += obstacle;
     good += obstacle && occ;
