@@ -6,9 +6,12 @@
 //   MRPT    mrpt::maps::COccupancyGridMap3D::insertPointCloud (its own int8 log-odds update)
 // and ours with the paper's model (uncertainty volume, plugin defaults) for reference.
 // Prints time, ratio, classification agreement (unknown / free / undecided / obstacle over the
-// voxels known to either map) and memory per mapped voxel.
-//   bench_voxel_map [observations] [ours|back]   (for profiling: "ours" only our integrations,
-//   the first run and five more; "back" only the back walks, ten times)
+// voxels known to either map) and memory per mapped voxel. The three integrations are timed in
+// rounds (default 3), each round ours, ours with back walks, OctoMap and MRPT in turn on fresh
+// maps, so that every round is a side-by-side run of its own: the table is the first round's
+// (ours cold, the first maps of the process), the ratios are listed for every round.
+//   bench_voxel_map [observations] [full|ours|back] [rounds]   (for profiling: "ours" only our
+//   integrations, the first run and five more; "back" only the back walks, ten times)
 #include "office_observations.h"
 #include "voxel_mapper.h"
 
@@ -23,6 +26,7 @@
 #include <cstdlib>
 #include <functional>
 #include <limits>
+#include <memory>
 #include <string>
 #include <unordered_map>
 
@@ -77,13 +81,80 @@ ClassMap classesOf(const VoxelMapper& map) {
   return out;
 }
 
+/// One round's times (s): each integration on a fresh map.
+struct Round {
+  double ours = 0, back = 0, octo = 0, mrpt = 0, mrptAlloc = 0;
+  long oursFaults = 0, backFaults = 0;  ///< minor page faults of our two integrations
+};
+
+long minorFaults() {
+  rusage ru{};
+  getrusage(RUSAGE_SELF, &ru);
+  return ru.ru_minflt;
+}
+
+double timeOurs(const std::vector<Cloud>& clouds, const SensorModel& model, VoxelMapper& map,
+                long* faults = nullptr) {
+  const long f0 = minorFaults();
+  const double t0 = now();
+  for (const auto& c : clouds) map.insertRays(c.rays, model);
+  const double t = now() - t0;
+  if (faults) *faults = minorFaults() - f0;
+  return t;
+}
+
+/// OctoMap's own insertPointCloud with the sensor model's hit / miss probabilities.
+double timeOctomap(const std::vector<octomap::Pointcloud>& pcs,
+                   const std::vector<octomap::point3d>& origins, const MapperOptions& mo,
+                   const SensorModel& model, octomap::OcTree& tree) {
+  tree.setProbHit(model.octomapProbHit());
+  tree.setProbMiss(model.octomapProbMiss());
+  tree.setClampingThresMin(mo.clampMin);
+  tree.setClampingThresMax(mo.clampMax);
+  const double t0 = now();
+  for (std::size_t i = 0; i < pcs.size(); ++i) tree.insertPointCloud(pcs[i], origins[i], -1);
+  return now() - t0;
+}
+
+/// MRPT's COccupancyGridMap3D over the points' bounding box (computed untimed); the dense
+/// grid's allocation and clearing is timed (ours and OctoMap's allocate while integrating).
+std::unique_ptr<mrpt::maps::COccupancyGridMap3D> timeMrpt(
+    const std::vector<mrpt::maps::CSimplePointsMap>& mpts,
+    const std::vector<octomap::point3d>& origins, const double lo[3], const double hi[3],
+    double res, const SensorModel& model, double& seconds, double& allocSeconds) {
+  const double t0 = now();
+  auto grid = std::make_unique<mrpt::maps::COccupancyGridMap3D>(
+      mrpt::math::TPoint3D{lo[0], lo[1], lo[2]}, mrpt::math::TPoint3D{hi[0], hi[1], hi[2]},
+      static_cast<float>(res));
+  allocSeconds = now() - t0;
+  // insertRay() reads only these two; maxDistanceInsertion and insertPointCloud's
+  // maxValidRange are not used by MRPT 2.5's 3D grid (the points are within 3 m anyway)
+  grid->insertionOptions.maxOccupancyUpdateCertainty = static_cast<float>(model.octomapProbHit());
+  grid->insertionOptions.maxFreenessUpdateCertainty =
+      static_cast<float>(1 - model.octomapProbMiss());
+  grid->insertionOptions.decimation = 1;
+  for (std::size_t i = 0; i < mpts.size(); ++i)
+    grid->insertPointCloud({origins[i].x(), origins[i].y(), origins[i].z()}, mpts[i]);
+  seconds = now() - t0;
+  return grid;
+}
+
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  const std::size_t n = v.size();
+  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   const std::size_t count = argc > 1 ? std::strtoul(argv[1], nullptr, 10) : 100;
-  // `ours`: only our two integrations, repeated, for profiling (no anchors, no ratios)
-  const bool oursOnly = argc > 2 && std::string(argv[2]) == "ours";
-  const bool backOnly = argc > 2 && std::string(argv[2]) == "back";
+  const std::string mode = argc > 2 ? argv[2] : "full";
+  const int rounds = argc > 3 ? std::max(1, std::atoi(argv[3])) : 3;
+  if (count == 0 || (mode != "full" && mode != "ours" && mode != "back")) {
+    std::fprintf(stderr, "usage: bench_voxel_map [observations > 0] [full|ours|back] [rounds]\n");
+    return 2;
+  }
   std::printf("voxel_map benchmark: %zu office observations, 5 cm voxels, single thread\n", count);
   const double tGen = now();
   const auto office =
@@ -106,23 +177,8 @@ int main(int argc, char** argv) {
   mo.labeling.occupiedSigmas = 0;    // OctoMap's point model
   mo.labeling.occupiedFraction = 0;  // any occupied ray wins, as insertPointCloud
   const SensorModel model = mo.stereo;
-
-  // ---- ours ----
-  VoxelMapper ours(mo);
-  rusage ru0{}, ru1{};
-  getrusage(RUSAGE_SELF, &ru0);
-  double t0 = now();
-  for (const auto& c : clouds) ours.insertRays(c.rays, model);
-  const double tOurs = now() - t0;
-  getrusage(RUSAGE_SELF, &ru1);
-
-  // ---- ours with back walks (approximate: back_walk_stop 4) ----
-  MapperOptions mb = mo;
+  MapperOptions mb = mo;  // ours with back walks (approximate: back_walk_stop 4)
   mb.labeling.backWalkStop = kBackWalkStop;
-  VoxelMapper oursBack(mb);
-  t0 = now();
-  for (const auto& c : clouds) oursBack.insertRays(c.rays, model);
-  const double tOursBack = now() - t0;
 
   // DDA steps of the free parts (point model): the L1 key distance origin -> end, per ray
   double steps = 0;
@@ -135,50 +191,38 @@ int main(int argc, char** argv) {
                  std::abs(keyOf(r.end.z, inv) - keyOf(r.origin.z, inv));
   }
   std::printf("ray walks: %.0f M DDA steps (%.1f per point)\n", steps / 1e6, steps / points);
-  if (backOnly) {
+  if (mode == "back") {
     for (int rep = 0; rep < 10; ++rep) {
       VoxelMapper back(mb);
-      rusage before{}, after{};
-      getrusage(RUSAGE_SELF, &before);
-      const double a = now();
-      for (const auto& c : clouds) back.insertRays(c.rays, model);
-      const double b = now();
-      getrusage(RUSAGE_SELF, &after);
-      std::printf("back walks %.3f s (labelling %.3f, update %.3f), %ld page faults\n", b - a,
-                  back.stats().labelSeconds, back.stats().updateSeconds,
-                  after.ru_minflt - before.ru_minflt);
+      long faults = 0;
+      const double t = timeOurs(clouds, model, back, &faults);
+      std::printf("back walks %.3f s (labelling %.3f, update %.3f), %ld page faults\n", t,
+                  back.stats().labelSeconds, back.stats().updateSeconds, faults);
     }
     return 0;
   }
-  if (oursOnly) {
+  if (mode == "ours") {
+    VoxelMapper first(mo);
+    long faults = 0;
+    const double t = timeOurs(clouds, model, first, &faults);
     std::printf(
         "ours %.3f s (labelling %.3f, update %.3f): the first run in the process, %ld page "
         "faults\n",
-        tOurs, ours.stats().labelSeconds, ours.stats().updateSeconds,
-        ru1.ru_minflt - ru0.ru_minflt);
+        t, first.stats().labelSeconds, first.stats().updateSeconds, faults);
     for (int rep = 0; rep < 5; ++rep) {
       VoxelMapper m(mo), back(mb), p(MapperOptions{});
-      const double a = now();
-      for (const auto& c : clouds) m.insertRays(c.rays, model);
-      const double b = now();
-      for (const auto& c : clouds) back.insertRays(c.rays, model);
-      const double d = now();
-      for (const auto& c : clouds) p.insertRays(c.rays, p.options().stereo);
+      const double a = timeOurs(clouds, model, m);
+      const double b = timeOurs(clouds, model, back);
+      const double c = timeOurs(clouds, p.options().stereo, p);
       std::printf(
           "ours %.3f s (labelling %.3f, update %.3f), back walks %.3f s (labelling %.3f), paper "
           "model %.3f s\n",
-          b - a, m.stats().labelSeconds, m.stats().updateSeconds, d - b, back.stats().labelSeconds,
-          now() - d);
+          a, m.stats().labelSeconds, m.stats().updateSeconds, b, back.stats().labelSeconds, c);
     }
     return 0;
   }
 
-  // ---- OctoMap's own insertPointCloud ----
-  octomap::OcTree tree(mo.labeling.voxel);
-  tree.setProbHit(model.octomapProbHit());
-  tree.setProbMiss(model.octomapProbMiss());
-  tree.setClampingThresMin(mo.clampMin);
-  tree.setClampingThresMax(mo.clampMax);
+  // the anchors' inputs, made untimed
   std::vector<octomap::Pointcloud> pcs(clouds.size());
   std::vector<octomap::point3d> origins(clouds.size());
   for (std::size_t i = 0; i < clouds.size(); ++i) {
@@ -186,11 +230,6 @@ int main(int argc, char** argv) {
     const auto& o = clouds[i].rays.front().origin;
     origins[i] = octomap::point3d(o.x, o.y, o.z);
   }
-  t0 = now();
-  for (std::size_t i = 0; i < clouds.size(); ++i) tree.insertPointCloud(pcs[i], origins[i], -1);
-  const double tOcto = now() - t0;
-
-  // ---- MRPT COccupancyGridMap3D ----
   double lo[3] = {1e9, 1e9, 1e9}, hi[3] = {-1e9, -1e9, -1e9};
   for (const auto& c : clouds)
     for (const auto& r : c.rays)
@@ -203,28 +242,45 @@ int main(int argc, char** argv) {
   std::vector<mrpt::maps::CSimplePointsMap> mpts(clouds.size());
   for (std::size_t i = 0; i < clouds.size(); ++i)
     for (const auto& r : clouds[i].rays) mpts[i].insertPointFast(r.end.x, r.end.y, r.end.z);
-  // The dense grid's allocation and clearing is timed: ours and OctoMap's allocate their map
-  // while integrating (only the bounding box, which they do not need, is computed untimed).
-  t0 = now();
-  mrpt::maps::COccupancyGridMap3D grid({lo[0], lo[1], lo[2]}, {hi[0], hi[1], hi[2]},
-                                       static_cast<float>(res));
-  const double tMrptAlloc = now() - t0;
-  // insertRay() reads only these two; maxDistanceInsertion and insertPointCloud's
-  // maxValidRange are not used by MRPT 2.5's 3D grid (the points are within 3 m anyway)
-  grid.insertionOptions.maxOccupancyUpdateCertainty = static_cast<float>(model.octomapProbHit());
-  grid.insertionOptions.maxFreenessUpdateCertainty =
-      static_cast<float>(1 - model.octomapProbMiss());
-  grid.insertionOptions.decimation = 1;
-  for (std::size_t i = 0; i < clouds.size(); ++i)
-    grid.insertPointCloud({origins[i].x(), origins[i].y(), origins[i].z()}, mpts[i]);
-  const double tMrpt = now() - t0;
 
-  // ---- ours with the paper's model (plugin defaults) ----
+  // ---- the rounds: the first round's maps are kept for the classifications ----
+  VoxelMapper ours(mo), oursBack(mb);
+  octomap::OcTree tree(res);
+  std::unique_ptr<mrpt::maps::COccupancyGridMap3D> mrptGrid;
+  std::vector<Round> times(rounds);
+  for (int k = 0; k < rounds; ++k) {
+    Round& t = times[k];
+    if (k == 0) {
+      t.ours = timeOurs(clouds, model, ours, &t.oursFaults);
+      t.back = timeOurs(clouds, model, oursBack, &t.backFaults);
+      t.octo = timeOctomap(pcs, origins, mo, model, tree);
+      mrptGrid = timeMrpt(mpts, origins, lo, hi, res, model, t.mrpt, t.mrptAlloc);
+    } else {
+      VoxelMapper a(mo), b(mb);
+      t.ours = timeOurs(clouds, model, a, &t.oursFaults);
+      t.back = timeOurs(clouds, model, b, &t.backFaults);
+      {
+        octomap::OcTree other(res);
+        t.octo = timeOctomap(pcs, origins, mo, model, other);
+      }
+      timeMrpt(mpts, origins, lo, hi, res, model, t.mrpt, t.mrptAlloc);
+    }
+    std::printf(
+        "round %d: ours %.3f s, back walks %.3f s, OctoMap %.2f s, MRPT %.3f s: OctoMap / back "
+        "walks %.1fx, OctoMap / ours %.1fx, MRPT / ours %.2fx (page faults: ours %ld, back walks "
+        "%ld)\n",
+        k + 1, t.ours, t.back, t.octo, t.mrpt, t.octo / t.back, t.octo / t.ours, t.mrpt / t.ours,
+        t.oursFaults, t.backFaults);
+  }
+  std::printf("\n");
+  const double tOurs = times[0].ours, tOursBack = times[0].back, tOcto = times[0].octo,
+               tMrpt = times[0].mrpt, tMrptAlloc = times[0].mrptAlloc;
+  const auto& grid = *mrptGrid;
+
+  // ---- ours with the paper's model (plugin defaults), once ----
   MapperOptions paper;
   VoxelMapper oursPaper(paper);
-  t0 = now();
-  for (const auto& c : clouds) oursPaper.insertRays(c.rays, paper.stereo);
-  const double tPaper = now() - t0;
+  const double tPaper = timeOurs(clouds, paper.stereo, oursPaper);
 
   // ---- classifications ----
   const double fthr = mo.freeThreshold, othr = mo.obstacleThreshold;
@@ -295,6 +351,23 @@ int main(int argc, char** argv) {
       "back walks: OctoMap / ours = %.1fx (target >= 100x), MRPT / ours = %.1fx, agreement with "
       "OctoMap %.4f over %zu voxels (target >= 0.99)\n",
       tOcto / tOursBack, tMrpt / tOursBack, agreeBack, ub);
+  {
+    std::vector<double> back, exact, mrpt;
+    for (const Round& t : times) {
+      back.push_back(t.octo / t.back);
+      exact.push_back(t.octo / t.ours);
+      mrpt.push_back(t.mrpt / t.ours);
+    }
+    std::printf(
+        "over %d rounds: OctoMap / back walks %.1f-%.1fx (median %.1fx), OctoMap / ours "
+        "%.1f-%.1fx (median %.1fx), MRPT / ours %.2f-%.2fx (median %.2fx)\n",
+        rounds, *std::min_element(back.begin(), back.end()),
+        *std::max_element(back.begin(), back.end()), median(back),
+        *std::min_element(exact.begin(), exact.end()),
+        *std::max_element(exact.begin(), exact.end()), median(exact),
+        *std::min_element(mrpt.begin(), mrpt.end()), *std::max_element(mrpt.begin(), mrpt.end()),
+        median(mrpt));
+  }
   std::printf(
       "agreement of unknown/free/undecided/obstacle: ours vs OctoMap %.4f over %zu voxels "
       "(target >= 0.99), ours vs MRPT %.4f over %zu voxels (MRPT's own update and int8 "
