@@ -14,13 +14,13 @@
 /// float arithmetic, so a point model (no uncertainty volume) labels exactly the voxels
 /// OcTree::insertPointCloud updates.
 ///
-/// Speed (the labels do not depend on it): the rays' DDA walks run eight at a time in AVX-512
-/// lanes, four in AVX2 (the same double additions and comparisons as the scalar walk, so
-/// bit-identical; the scalar walk is the reference and the fallback without AVX2,
-/// `setReference(true)` forces it); with occupiedFraction 0 they store the labels directly
-/// instead of counting rays (README: "How the integration is fast"); and the scratch box is
-/// aligned to the store's 8 x 8 x 8 blocks so that a consumer visits only the blocks holding
-/// labels (`forEachBlock`).
+/// Speed (the labels do not depend on it; the loops are in walk_kernels.h): the rays' DDA walks
+/// run eight at a time in AVX-512 lanes, four in AVX2 (the same double additions and
+/// comparisons as the scalar walk, so bit-identical; the scalar walk is the reference and the
+/// fallback without AVX2, `setReference(true)` forces it); with occupiedFraction 0 they store
+/// the labels directly instead of counting rays (README: "How the integration is fast"); and
+/// the scratch box is aligned to the store's 8 x 8 x 8 blocks so that a consumer visits only
+/// the blocks holding labels (`forEachBlock`).
 #pragma once
 
 #include <algorithm>
