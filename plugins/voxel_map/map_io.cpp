@@ -10,7 +10,11 @@
 #include <octomap/OcTree.h>
 
 #include <algorithm>
+#include <cctype>
+#include <cstdio>
 #include <stdexcept>
+
+#include <unistd.h>
 
 namespace strata::voxel_map {
 
@@ -32,14 +36,75 @@ std::unique_ptr<octomap::OcTree> toOcTree(const VoxelMapper& map) {
   return tree;
 }
 
+namespace {
+
+/// Debian's liboctomap is built with its debug output on: a write prints "Writing N nodes to
+/// output stream... done." on stderr (fprintf, inside the library). Keep that out of the run's
+/// log (and of --quiet) by pointing file descriptor 2 at a temporary file for the write, and
+/// quote what OctoMap said when the write fails. The host is single-threaded, so no other
+/// message can fall into the window. Without a temporary file nothing is captured.
+class StderrCapture {
+ public:
+  StderrCapture() : file_(std::tmpfile()) {
+    std::fflush(stderr);
+    if (file_) saved_ = ::dup(2);
+    if (saved_ >= 0 && ::dup2(::fileno(file_), 2) < 0) {
+      ::close(saved_);
+      saved_ = -1;
+    }
+  }
+  ~StderrCapture() {
+    restore();
+    if (file_) std::fclose(file_);
+  }
+  StderrCapture(const StderrCapture&) = delete;
+  StderrCapture& operator=(const StderrCapture&) = delete;
+
+  /// Restores stderr and returns what was written to it meanwhile.
+  std::string finish() {
+    restore();
+    std::string said;
+    if (!file_) return said;
+    std::rewind(file_);
+    char buffer[512];
+    for (std::size_t n; (n = std::fread(buffer, 1, sizeof buffer, file_)) > 0;)
+      said.append(buffer, n);
+    return said;
+  }
+
+ private:
+  void restore() {
+    if (saved_ < 0) return;
+    std::fflush(stderr);
+    ::dup2(saved_, 2);
+    ::close(saved_);
+    saved_ = -1;
+  }
+  std::FILE* file_ = nullptr;
+  int saved_ = -1;
+};
+
+template <class Write>
+void writeQuietly(const std::string& path, Write&& write) {
+  StderrCapture capture;
+  const bool ok = write();
+  std::string said = capture.finish();
+  if (ok) return;
+  while (!said.empty() && std::isspace(static_cast<unsigned char>(said.back()))) said.pop_back();
+  throw std::runtime_error("OctoMap could not write " + path +
+                           (said.empty() ? std::string() : " (" + said + ")"));
+}
+
+}  // namespace
+
 void writeBt(const VoxelMapper& map, const std::string& path) {
   const auto tree = toOcTree(map);
-  if (!tree->writeBinaryConst(path)) throw std::runtime_error("OctoMap could not write " + path);
+  writeQuietly(path, [&] { return tree->writeBinaryConst(path); });
 }
 
 void writeOt(const VoxelMapper& map, const std::string& path) {
   const auto tree = toOcTree(map);
-  if (!tree->write(path)) throw std::runtime_error("OctoMap could not write " + path);
+  writeQuietly(path, [&] { return tree->write(path); });
 }
 
 void write3DScene(const VoxelMapper& map, const std::string& path, double floorZ, double colorTop) {

@@ -570,6 +570,32 @@ TEST(Plugin, PublishesObstaclesAndWritesTheFiles) {
   }
 }
 
+// Debian's liboctomap prints its progress on stderr; map_io keeps it out of the run's log.
+TEST(MapFiles, WritesWithoutOctomapsChatterAndAFailedWriteNamesThePath) {
+  VoxelMapper map{MapperOptions{}};
+  map.insertRays({ray({0, 0, 1}, {1.02f, 0, 1}, 0.01f), ray({0, 0, 1}, {0, 1.02f, 1}, 0.01f)},
+                 map.options().stereo);
+  const std::string dir = strata::testing::makeTempFolder("strata-vm-files");
+  ::testing::internal::CaptureStderr();
+  writeBt(map, dir + "/map.bt");
+  writeOt(map, dir + "/map.ot");
+  EXPECT_EQ(::testing::internal::GetCapturedStderr(), "");
+  octomap::OcTree back(0.1);
+  ASSERT_TRUE(back.readBinary(dir + "/map.bt"));
+  EXPECT_EQ(back.size(), toOcTree(map)->size());
+  const std::string missing = dir + "/no_such_folder/map.bt";
+  try {
+    writeBt(map, missing);
+    ADD_FAILURE() << "no error for " << missing;
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find(missing), std::string::npos) << e.what();
+  }
+  ::testing::internal::CaptureStderr();  // stderr is back where it was
+  std::fprintf(stderr, "still here");
+  EXPECT_EQ(::testing::internal::GetCapturedStderr(), "still here");
+  std::filesystem::remove_all(dir);
+}
+
 TEST(Plugin, BadDataNamesTheRecordAndBadConfigTheKey) {
   strata::testing::Harness<VoxelMapPlugin> h;
   strata::Trajectory t;
