@@ -44,21 +44,21 @@ bool Scene::cast(const Ray& ray, double maxRange, Hit& hit, double minRange,
       }
     }
   });
+  return fillHit(ray.origin, ray.dir, tMax, normal, best, hit);
+}
+
+bool Scene::fillHit(const Vec3& origin, const Vec3& dir, double t, const Vec3& normal,
+                    std::int32_t best, Hit& hit) const {
   if (best == -1) {
     hit = Hit();
     return false;
   }
-  hit.range = tMax;
-  hit.point = ray.origin + ray.dir * tMax;
+  hit.range = t;
+  hit.point = origin + dir * t;
   hit.normal = normal;
   hit.primitive = best;
-  if (best == kGroundPrimitive) {
-    hit.cls = world_.groundClass;
-    hit.object = 0;
-  } else {
-    hit.cls = prims_[best].cls;
-    hit.object = prims_[best].object;
-  }
+  hit.cls = best == kGroundPrimitive ? world_.groundClass : prims_[best].cls;
+  hit.object = best == kGroundPrimitive ? 0 : prims_[best].object;
   return true;
 }
 
@@ -89,19 +89,8 @@ void Scene::castPacket(const Vec3& origin, const Vec3 (&dirs)[kPacket], int acti
           }
         }
       });
-  for (int r = 0; r < kPacket; ++r) {
-    if (!((active >> r) & 1) || best[r] == -1) {
-      hits[r] = Hit();
-      continue;
-    }
-    Hit& h = hits[r];
-    h.range = tMax[r];
-    h.point = origin + dirs[r] * tMax[r];
-    h.normal = normal[r];
-    h.primitive = best[r];
-    h.cls = best[r] == kGroundPrimitive ? world_.groundClass : prims_[best[r]].cls;
-    h.object = best[r] == kGroundPrimitive ? 0 : prims_[best[r]].object;
-  }
+  for (int r = 0; r < kPacket; ++r)
+    fillHit(origin, dirs[r], tMax[r], normal[r], (active >> r) & 1 ? best[r] : -1, hits[r]);
 }
 
 bool Scene::castIgnoring(const Ray& ray, double maxRange, Hit& hit,
@@ -118,17 +107,7 @@ bool Scene::castIgnoring(const Ray& ray, double maxRange, Hit& hit,
           detail::intersectPrimitive(prims_[i], ray, minRange, limit, t, n))
         limit = t, normal = n, best = static_cast<std::int32_t>(i);
   });
-  if (best == -1) {
-    hit = Hit();
-    return false;
-  }
-  hit.range = tMax;
-  hit.point = ray.origin + ray.dir * tMax;
-  hit.normal = normal;
-  hit.primitive = best;
-  hit.cls = best == kGroundPrimitive ? world_.groundClass : prims_[best].cls;
-  hit.object = best == kGroundPrimitive ? 0 : prims_[best].object;
-  return true;
+  return fillHit(ray.origin, ray.dir, tMax, normal, best, hit);
 }
 
 bool Scene::castBruteForce(const Ray& ray, double maxRange, Hit& hit, double minRange) const {
@@ -140,17 +119,7 @@ bool Scene::castBruteForce(const Ray& ray, double maxRange, Hit& hit, double min
   for (std::size_t i = 0; i < prims_.size(); ++i)
     if (detail::intersectPrimitive(prims_[i], ray, minRange, tMax, t, n))
       tMax = t, normal = n, best = static_cast<std::int32_t>(i);
-  if (best == -1) {
-    hit = Hit();
-    return false;
-  }
-  hit.range = tMax;
-  hit.point = ray.origin + ray.dir * tMax;
-  hit.normal = normal;
-  hit.primitive = best;
-  hit.cls = best == kGroundPrimitive ? world_.groundClass : prims_[best].cls;
-  hit.object = best == kGroundPrimitive ? 0 : prims_[best].object;
-  return true;
+  return fillHit(ray.origin, ray.dir, tMax, normal, best, hit);
 }
 
 Color Scene::shade(const Hit& hit, double footprint) const {

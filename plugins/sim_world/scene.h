@@ -57,6 +57,11 @@ class Scene {
   Color shade(const Hit& hit, double footprint) const;
 
  private:
+  /// The hit at range t along origin + t dir of primitive `best` (kGroundPrimitive: the
+  /// ground), or no hit when best is -1; returns whether there is one.
+  bool fillHit(const Vec3& origin, const Vec3& dir, double t, const Vec3& normal, std::int32_t best,
+               Hit& hit) const;
+
   World world_;
   std::vector<Primitive> prims_;
   Bvh bvh_;
