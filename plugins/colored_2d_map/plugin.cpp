@@ -2,6 +2,7 @@
 
 #include <strata/errors.h>
 #include <strata/grid/gridmap_io.h>
+#include <strata/grid/plan_params.h>
 #include <strata/grid/render.h>
 #include <strata/outputs.h>
 #include <strata/registry.h>
@@ -28,7 +29,6 @@ Pose toPose2D(const mrpt::poses::CPose3D& p) { return Pose(p.x(), p.y(), p.yaw()
 ParamSchema ColoredMapMapper::schema() {
   ParamSchema s;
   const GridParams g;
-  const grid::CostParams c;
   const ColoredMapImageOptions im;
   s.string("landmark_label", "LANDMARK_SCAN")
       .describe("Sensor label of the virtual landmark scan (red points; virtual_scans' default)");
@@ -36,8 +36,9 @@ ParamSchema ColoredMapMapper::schema() {
       .describe("Sensor label of the virtual obstacle scan (blue points, the grid map)");
   s.string("product", "grid")
       .describe(
-          "The grid map is published as <instance>.<product> (COccupancyGridMap2D), its points "
-          "as <instance>.points");
+          "The grid map is published as <instance>.<product> (COccupancyGridMap2D), its cost "
+          "grid as <instance>.costgrid (strata::grid::CostGrid), its points as "
+          "<instance>.points");
   s.real("resolution", g.resolution).unitIs("m").range(0.001, 100).describe("Grid cell size");
   s.real("max_range", g.maxRange)
       .unitIs("m")
@@ -62,21 +63,13 @@ ParamSchema ColoredMapMapper::schema() {
       .describe(
           "A grid larger than this is a data error (a pose far off); about 24 bytes per cell "
           "with the planner's copy (2e7: 0.5 GB, 450 m x 450 m at 0.1 m)");
-  s.real("robot_radius", c.robotRadius)
-      .unitIs("m")
-      .range(0, 100)
-      .describe("grid.png: safe zone around obstacle cells (as grid_astar's robot_radius)");
-  s.real("avoid_zone", c.avoidWidth)
-      .unitIs("m")
-      .range(0, 100)
-      .describe("grid.png: width of the avoid band beyond the safe zone (as grid_astar's)");
-  s.choice("unknown", "avoid", {"lethal", "avoid", "free"})
-      .describe("grid.png: unknown cells as grid_astar's `unknown` (lethal ones are inflated)");
+  // The zones of the published cost grid, stated here once for every planner on it.
+  grid::declareZoneParams(s);
   s.integer("publish_every", 0)
       .range(0, 1000000)
       .describe(
-          "Also publish the grid and the points during the run after every this many new nodes "
-          "(0: only in finalize, at the final poses)");
+          "Also publish the grid, its cost grid and the points during the run after every this "
+          "many new nodes (0: only in finalize, at the final poses)");
   s.real("png_pixels_per_metre", im.pixelsPerMetre)
       .unitIs("px/m")
       .range(0.1, 1000)
@@ -101,8 +94,11 @@ void ColoredMapMapper::configure(const Params& params) {
     throw ConfigError(file, section, "product", "must name the product, e.g. product = grid");
   productName_ = context().instance + "." + product;
   pointsName_ = context().instance + ".points";
+  costGridName_ = grid::costGridProductName(context().instance);
   if (pointsName_ == productName_)
     throw ConfigError(file, section, "product", "'points' is the name of the points product");
+  if (costGridName_ == productName_)
+    throw ConfigError(file, section, "product", "'costgrid' is the name of the cost grid product");
 
   gridParams_.resolution = params.getReal("resolution");
   gridParams_.maxRange = params.getReal("max_range");
@@ -114,12 +110,7 @@ void ColoredMapMapper::configure(const Params& params) {
   if (const std::string why = gridParams_.check(); !why.empty())
     throw ConfigError(file, section, "", why);
 
-  costParams_.robotRadius = params.getReal("robot_radius");
-  costParams_.avoidWidth = params.getReal("avoid_zone");
-  const std::string unknown = params.getString("unknown");
-  costParams_.unknown = unknown == "lethal" ? grid::UnknownPolicy::Lethal
-                        : unknown == "free" ? grid::UnknownPolicy::Free
-                                            : grid::UnknownPolicy::Avoid;
+  grid::readZoneParams(params, costParams_);
   publishEvery_ = params.getInt("publish_every");
   imageOptions_.pixelsPerMetre = params.getReal("png_pixels_per_metre");
   imageOptions_.pointPixels = static_cast<int>(params.getInt("png_point_pixels"));
@@ -128,6 +119,7 @@ void ColoredMapMapper::configure(const Params& params) {
 
 std::vector<ProductDecl> ColoredMapMapper::provides() const {
   return {ProductDecl::of<mrpt::maps::COccupancyGridMap2D>(productName_, "COccupancyGridMap2D"),
+          ProductDecl::of<grid::CostGrid>(costGridName_, "strata::grid::CostGrid"),
           ProductDecl::of<mrpt::maps::CPointsMap>(pointsName_, "CPointsMap")};
 }
 
@@ -218,7 +210,14 @@ void ColoredMapMapper::publish() {
     throw DataError(context().instance, DataError::kNoRecord, e.what());
   }
   published_ = toOccupancyGrid(*grid_);
+  // Inflated on the published grid's geometry (MRPT keeps its limits and resolution as floats),
+  // so that a planner on either product finds the same cells at the same coordinates. A new
+  // object each time: a planner may still hold the previous one.
+  costGrid_ = std::make_shared<grid::CostGrid>(grid::CostGrid::fromClasses(
+      grid_->classes, grid_->width, grid_->height, published_->getResolution(),
+      published_->getXMin(), published_->getYMin(), costParams_));
   context().products->put(productName_, published_, context().instance);
+  context().products->put(costGridName_, costGrid_, context().instance);
   context().products->put<mrpt::maps::CPointsMap>(
       pointsName_,
       std::make_shared<mrpt::maps::CColouredPointsMap>(
@@ -232,9 +231,6 @@ void ColoredMapMapper::finalize() {
     context().log.warn("no frame had a scan labelled '" + landmarkLabel_ + "' or '" +
                        obstacleLabel_ + "': the map and the grid are empty");
   publish();
-  costGrid_ =
-      grid::CostGrid::fromClasses(grid_->classes, grid_->width, grid_->height, grid_->resolution,
-                                  grid_->xMin(), grid_->yMin(), costParams_);
 }
 
 void ColoredMapMapper::save() {
@@ -272,6 +268,7 @@ void ColoredMapMapper::save() {
 Report ColoredMapMapper::report() const {
   Report r;
   r.texts["product"] = productName_;
+  r.texts["cost_grid_product"] = costGridName_;
   r.texts["outputs"] =
       "landmarks.txt obstacles.txt nodes.txt colored_map.png grid.gridmap.gz grid.png";
   r.numbers["frames"] = static_cast<double>(frames_);
@@ -304,6 +301,7 @@ Report ColoredMapMapper::report() const {
   if (costGrid_) {
     r.numbers["cells_safe_zone"] = static_cast<double>(costGrid_->count(grid::Zone::Safe));
     r.numbers["cells_avoid_zone"] = static_cast<double>(costGrid_->count(grid::Zone::Avoid));
+    r.numbers["inflation_time_s"] = costGrid_->inflationSeconds();
   }
   return r;
 }

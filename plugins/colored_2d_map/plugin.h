@@ -19,9 +19,11 @@ namespace strata::colored_2d_map {
 /// Builds the Colored 2D map ([urban] Sec. III, Fig. 8) from the virtual landmark and
 /// obstacle scans of each frame (labels `landmark_label`, `obstacle_label`, as virtual_scans
 /// adds them) and publishes its grid map as `<instance>.<product>` (COccupancyGridMap2D) in
-/// finalize(), at the final trajectory, for planners such as grid_astar, with its points as
-/// `<instance>.points` (mrpt::maps::CPointsMap holding a CColouredPointsMap: landmarks red,
-/// obstacles blue, nodes black); both also every `publish_every` nodes during the run.
+/// finalize(), at the final trajectory, with its cost grid as `<instance>.costgrid`
+/// (strata::grid::CostGrid: the grid's classes inflated by the robot radius and zones of this
+/// instance, for planners such as grid_astar) and its points as `<instance>.points`
+/// (mrpt::maps::CPointsMap holding a CColouredPointsMap: landmarks red, obstacles blue, nodes
+/// black); all three also every `publish_every` nodes during the run.
 ///
 /// Every frame with at least one of the two scans becomes a node that keeps its scans in the
 /// robot frame. Its pose is the trajectory's entry for the frame (or frame.pose when the
@@ -49,7 +51,7 @@ class ColoredMapMapper : public Mapper {
   void followTrajectory(const Trajectory& trajectory, bool force);
   void publish();
 
-  std::string landmarkLabel_, obstacleLabel_, productName_, pointsName_;
+  std::string landmarkLabel_, obstacleLabel_, productName_, pointsName_, costGridName_;
   GridParams gridParams_;
   grid::CostParams costParams_;
   ColoredMapImageOptions imageOptions_;
@@ -59,7 +61,7 @@ class ColoredMapMapper : public Mapper {
   ColoredMap map_;
   Box reach_;  // running extent of the nodes' grid contribution (growth check)
   std::optional<ObstacleGrid> grid_;
-  std::optional<grid::CostGrid> costGrid_;
+  std::shared_ptr<grid::CostGrid> costGrid_;  // published as costGridName_
   std::shared_ptr<mrpt::maps::COccupancyGridMap2D> published_;
 
   std::optional<std::size_t> seenRevision_;

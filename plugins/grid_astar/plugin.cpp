@@ -56,8 +56,7 @@ std::vector<ProductDecl> GridAStarPlanner::provides() const {
 PlanResult GridAStarPlanner::plan(const PlanRequest& request) {
   using Clock = std::chrono::steady_clock;
   const auto t0 = Clock::now();
-  costGridSeconds_ =
-      grid::updateCostGrid(grid_, *context().products, settings_, context().instance);
+  costGridSeconds_ = grid_.update(*context().products, settings_, context().instance);
   // The cost grid counts against the budget too; A* gets what is left (at least a little, so
   // that a tiny budget still reports Timeout from the search rather than nothing).
   const double left = std::max(1e-4, request.timeBudget - costGridSeconds_);

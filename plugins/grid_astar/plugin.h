@@ -15,12 +15,15 @@
 
 namespace strata::grid_astar {
 
-/// Plans on a COccupancyGridMap2D product: obstacle / drivable / unknown cells, safe and avoid
-/// zones, 8-connected A*, centripetal Catmull-Rom spline re-checked against lethal cells.
+/// Plans on a grid product: obstacle / drivable / unknown cells, safe and avoid zones,
+/// 8-connected A*, centripetal Catmull-Rom spline re-checked against lethal cells. The map is a
+/// mapper's published CostGrid (`<instance>.costgrid`, its robot and zones) or a
+/// COccupancyGridMap2D this planner classifies and inflates with its own cost parameters.
 ///
 /// The robot is a point on the inflated grid (its heading in start and goal is not used).
-/// The cost grid is rebuilt from the product at every plan() so that a map republished between
-/// plans is honoured. save() plans the configured request if the host has not called plan().
+/// The grid is fetched or rebuilt from the product at every plan() so that a map republished
+/// between plans is honoured. save() plans the configured request if the host has not called
+/// plan().
 class GridAStarPlanner : public Planner {
  public:
   static ParamSchema schema();
@@ -35,7 +38,7 @@ class GridAStarPlanner : public Planner {
   Report report() const override;
 
   /// The cost grid of the last plan() (for tests and tools), if any.
-  const std::optional<CostGrid>& lastGrid() const { return grid_; }
+  const grid::PlanningGrid& lastGrid() const { return grid_; }
   const std::optional<GridPlan>& lastPlan() const { return last_; }
 
  private:
@@ -45,7 +48,7 @@ class GridAStarPlanner : public Planner {
   int cellPixels_ = 1;
 
   SearchWorkspace workspace_;
-  std::optional<CostGrid> grid_;
+  grid::PlanningGrid grid_;
   std::optional<GridPlan> last_;
   PlanResult lastResult_;  // last_ as the SDK type (for the picture)
   PlanRequest lastRequest_;

@@ -97,8 +97,7 @@ std::vector<ProductDecl> OmplPlanner::provides() const {
 PlanResult OmplPlanner::plan(const PlanRequest& request) {
   using Clock = std::chrono::steady_clock;
   const auto t0 = Clock::now();
-  costGridSeconds_ =
-      grid::updateCostGrid(grid_, *context().products, settings_, context().instance);
+  costGridSeconds_ = grid_.update(*context().products, settings_, context().instance);
   // Every plan of this instance uses the same seed: the same request on the same map gives the
   // same path (when max_iterations ends the search) however many plans ran before.
   const std::uint64_t seed64 =

@@ -15,12 +15,13 @@
 
 namespace strata::ompl_planner {
 
-/// Plans on a COccupancyGridMap2D product with grid_astar's classification, safe and avoid zones
-/// and validity rule, through OMPL 1.5 (RRT*, PRM*, RRT-Connect, BIT*, informed RRT*), then
-/// OMPL's path simplifier and grid_astar's collision re-check.
+/// Plans on a grid product with grid_astar's classification, safe and avoid zones and validity
+/// rule, through OMPL 1.5 (RRT*, PRM*, RRT-Connect, BIT*, informed RRT*), then OMPL's path
+/// simplifier and grid_astar's collision re-check. The map is a mapper's published CostGrid
+/// (`<instance>.costgrid`) or a COccupancyGridMap2D inflated here with this planner's cost keys.
 ///
-/// The robot is a point on the inflated grid (headings unused). The cost grid is rebuilt from the
-/// product at every plan(). save() plans the configured request if the host has not called
+/// The robot is a point on the inflated grid (headings unused). The grid is fetched or rebuilt
+/// from the product at every plan(). save() plans the configured request if the host has not called
 /// plan(). The seed is the run's seed unless `seed` is set.
 class OmplPlanner : public Planner {
  public:
@@ -35,7 +36,7 @@ class OmplPlanner : public Planner {
   void save() override;
   Report report() const override;
 
-  const std::optional<grid::CostGrid>& lastGrid() const { return grid_; }
+  const grid::PlanningGrid& lastGrid() const { return grid_; }
   const std::optional<SamplingPlan>& lastPlan() const { return last_; }
   /// The seed given to OMPL by the last plan().
   std::uint32_t lastSeed() const { return lastSeed_; }
@@ -47,7 +48,7 @@ class OmplPlanner : public Planner {
   double timeBudget_ = 1;
   int cellPixels_ = 1;
 
-  std::optional<grid::CostGrid> grid_;
+  grid::PlanningGrid grid_;
   std::optional<SamplingPlan> last_;
   PlanResult lastResult_;  // last_ as the SDK type (for the picture)
   PlanRequest lastRequest_;

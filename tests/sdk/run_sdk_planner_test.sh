@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # Install the SDK into a scratch prefix, build the out-of-tree wavefront planner against it
 # (strata::framework + strata::grid only) and run it in a real pipeline beside grid_astar: the
-# simulated campus -> virtual scans -> colored_2d_map's grid product -> both planners across the
-# bike rack, which they must go around.
+# simulated campus -> virtual scans -> colored_2d_map's cost grid product -> both planners across
+# the bike rack, which they must go around.
 # Usage: run_sdk_planner_test.sh BUILD_DIR PLUGIN_SOURCE_DIR WORK_DIR CAMPUS_WORLD
 set -euo pipefail
 # `cmd | has PATTERN`: reads all of cmd's output first (grep -q exits at the first match, and
@@ -59,9 +59,10 @@ plugin = virtual_scans
 plugin = colored_2d_map
 robot_radius = 0.45
 INI
-# Both planners with the same request and robot: only the search differs.
+# Both planners with the same request on colored_2d_map's cost grid (the robot stated once, in
+# [cmap]): only the search differs.
 for planner in astar:grid_astar wavefront:wavefront_planner; do
-  printf '\n[%s]\nplugin = %s\nmap = cmap.grid\nstart = 30 21.5 0\ngoal = 30 28.2 0\nrobot_radius = 0.45\n' \
+  printf '\n[%s]\nplugin = %s\nmap = cmap.costgrid\nstart = 30 21.5 0\ngoal = 30 28.2 0\n' \
     "${planner%%:*}" "${planner#*:}" >>"$work/pipeline.ini"
 done
 "$strata" run "$work/pipeline.ini" --quiet
@@ -86,4 +87,5 @@ echo "across the bike rack: wavefront $wave m, grid_astar $astar m (straight lin
 # avoid zone, splined) at most that much longer than the shortest 4-connected one.
 awk -v w="$wave" -v a="$astar" 'BEGIN { exit !(w > 6.8 && a > 6.8 && w <= 1.42 * a && a <= 1.42 * w) }' \
   || fail "lengths out of bounds"
-echo "out-of-tree planner built against the installed SDK planned on colored_2d_map's grid"
+tr -d ' \n' <"$work/run/run.json" | has '"cost_grid":"published"' || fail "not on the published cost grid"
+echo "out-of-tree planner built against the installed SDK planned on colored_2d_map's cost grid"

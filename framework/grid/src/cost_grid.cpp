@@ -28,6 +28,12 @@ std::string CostParams::check() const {
   return s;
 }
 
+bool namesCostGrid(const std::string& product) {
+  static const std::string suffix = ".costgrid";
+  return product.size() > suffix.size() &&
+         product.compare(product.size() - suffix.size(), suffix.size(), suffix) == 0;
+}
+
 bool CostGrid::containsPoint(double x, double y) const {
   return std::isfinite(x) && std::isfinite(y) && x >= xMin_ && y >= yMin_ && x < xMax() &&
          y < yMax();

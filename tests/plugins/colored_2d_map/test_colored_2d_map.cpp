@@ -25,6 +25,7 @@
 #include <limits>
 #include <set>
 #include <sstream>
+#include <typeindex>
 
 using namespace strata::colored_2d_map;
 using mrpt::obs::CObservation2DRangeScan;
@@ -448,6 +449,62 @@ TEST(ColoredMapPlugin, PublishesDuringTheRunWhenAsked) {
   const auto grid = products.find<mrpt::maps::COccupancyGridMap2D>("cmap.grid");
   ASSERT_TRUE(grid);
   EXPECT_LT(grid->getPos(10.25f, 8.75f), 0.05f);
+  const auto first = products.find<strata::grid::CostGrid>("cmap.costgrid");
+  ASSERT_TRUE(first);
+  // A new cost grid at each publication: a planner may still hold the previous one.
+  traj.append({1, {}, pose3(kRobot), true});
+  h.plugin().process(frameWith(1, pose3(kRobot)), traj);
+  EXPECT_NE(products.find<strata::grid::CostGrid>("cmap.costgrid"), first);
+  EXPECT_EQ(first->width(), static_cast<int>(grid->getSizeX()));
+  std::filesystem::remove_all(h.outputDir());
+}
+
+// The cost grid product is the published grid's classes, inflated with this instance's robot and
+// zones, on the published grid's geometry: what a planner given the occupancy grid and the same
+// cost keys builds for itself.
+TEST(ColoredMapPlugin, PublishesItsCostGridWithItsRobotAndZones) {
+  strata::Products products;
+  strata::testing::Harness<ColoredMapMapper> h({{"resolution", "0.1"},
+                                                {"max_range", "4"},
+                                                {"robot_radius", "0.45"},
+                                                {"avoid_zone", "0.2"},
+                                                {"avoid_cost", "3"},
+                                                {"unknown", "lethal"}},
+                                               &products, "cmap");
+  const auto provides = h.plugin().provides();
+  ASSERT_EQ(provides.size(), 3u);
+  EXPECT_EQ(provides[1].name, "cmap.costgrid");
+  EXPECT_EQ(provides[1].type, std::type_index(typeid(strata::grid::CostGrid)));
+  strata::Trajectory traj;
+  traj.append({0, {}, pose3(kRobot), true});
+  h.plugin().process(frameWith(0, pose3(kRobot)), traj);
+  h.plugin().trajectoryFinal(traj);
+  h.finish();
+
+  const auto occupancy = products.get<mrpt::maps::COccupancyGridMap2D>("cmap.grid", "test");
+  const auto cost = products.get<strata::grid::CostGrid>("cmap.costgrid", "test");
+  EXPECT_EQ(cost->params().robotRadius, 0.45);
+  EXPECT_EQ(cost->params().avoidWidth, 0.2);
+  EXPECT_EQ(cost->params().avoidCost, 3.0);
+  EXPECT_EQ(cost->params().unknown, strata::grid::UnknownPolicy::Lethal);
+  const auto expected = strata::grid::CostGrid::fromOccupancy(*occupancy, cost->params());
+  ASSERT_EQ(cost->width(), expected.width());
+  ASSERT_EQ(cost->height(), expected.height());
+  EXPECT_EQ(cost->xMin(), expected.xMin());
+  EXPECT_EQ(cost->yMin(), expected.yMin());
+  EXPECT_EQ(cost->resolution(), expected.resolution());
+  std::size_t differing = 0;
+  for (int cy = 0; cy < cost->height(); ++cy)
+    for (int cx = 0; cx < cost->width(); ++cx)
+      differing += cost->zone(cx, cy) != expected.zone(cx, cy) ||
+                   cost->costFactor(cx, cy) != expected.costFactor(cx, cy);
+  EXPECT_EQ(differing, 0u);
+  EXPECT_GT(cost->count(strata::grid::Zone::Safe), 0u);
+  EXPECT_GT(cost->count(strata::grid::Zone::UnknownLethal), 0u);
+  const auto rep = h.plugin().report();
+  EXPECT_EQ(rep.texts.at("cost_grid_product"), "cmap.costgrid");
+  EXPECT_EQ(rep.numbers.at("cells_safe_zone"),
+            static_cast<double>(cost->count(strata::grid::Zone::Safe)));
   std::filesystem::remove_all(h.outputDir());
 }
 
@@ -529,6 +586,7 @@ TEST(ColoredMapPlugin, ConfigErrors) {
   using H = strata::testing::Harness<ColoredMapMapper>;
   EXPECT_THROW(H(Values{{"landmark_label", "X"}, {"obstacle_label", "X"}}), strata::ConfigError);
   EXPECT_THROW(H(Values{{"product", ""}}), strata::ConfigError);
+  EXPECT_THROW(H(Values{{"product", "costgrid"}}), strata::ConfigError);
   EXPECT_THROW(H(Values{{"resolution", "0"}}), strata::ConfigError);
   EXPECT_THROW(H(Values{{"min_hits", "0"}}), strata::ConfigError);
   EXPECT_THROW(H(Values{{"no_such_key", "1"}}), strata::ConfigError);

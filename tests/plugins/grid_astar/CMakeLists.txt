@@ -1,6 +1,6 @@
 # The core, and the plugin glue compiled in (no plugin library loaded): a unit test.
 strata_add_test(test_grid_astar
-  SOURCES test_grid_astar.cpp ${PROJECT_SOURCE_DIR}/plugins/grid_astar/plugin.cpp
+  SOURCES test_grid_astar.cpp test_cost_grid_map.cpp ${PROJECT_SOURCE_DIR}/plugins/grid_astar/plugin.cpp
   LIBRARIES strata_grid_astar_core strata::framework
   LABELS unit)
 

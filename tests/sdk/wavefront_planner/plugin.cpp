@@ -1,7 +1,7 @@
 // The Planner glue of the out-of-tree wavefront planner: every parameter but the time budget,
-// the cost grid built from the product, the start / goal check, the path check and the picture
-// come from the SDK's strata::grid component, so it plans under the same names, zones and
-// validity rule as the planners shipped with Strata.
+// the grid planned on (a mapper's published cost grid, or one built from an occupancy product), the
+// start / goal check, the path check and the picture come from the SDK's strata::grid component, so
+// it plans under the same names, zones and validity rule as the planners shipped with Strata.
 #include "wavefront.h"
 
 #include <strata/errors.h>
@@ -41,8 +41,7 @@ class WavefrontPlanner : public strata::Planner {
 
   strata::PlanResult plan(const strata::PlanRequest& request) override {
     const auto t0 = std::chrono::steady_clock::now();
-    const double gridSeconds =
-        grid::updateCostGrid(grid_, *context().products, settings_, context().instance);
+    const double gridSeconds = grid_.update(*context().products, settings_, context().instance);
     request_ = request;
     const grid::Point start(request.start.x, request.start.y), goal(request.goal.x, request.goal.y);
     strata::PlanResult r;
@@ -105,7 +104,7 @@ class WavefrontPlanner : public strata::Planner {
  private:
   grid::GridPlanSettings settings_;
   double timeBudget_ = 1;
-  std::optional<grid::CostGrid> grid_;
+  grid::PlanningGrid grid_;
   std::optional<strata::PlanResult> last_;
   strata::PlanRequest request_;
 };

@@ -39,6 +39,16 @@ enum class Zone : std::uint8_t {
 
 inline bool isLethal(Zone z) { return z <= Zone::Safe; }
 
+/// The product under which a grid mapper publishes the CostGrid it built ("<instance>.costgrid",
+/// as strata::grid::CostGrid), so that the robot and its zones are stated once, at the mapper,
+/// and every planner plans on the same inflated grid (as Nav2 hands planners the costmap).
+inline std::string costGridProductName(const std::string& instance) {
+  return instance + ".costgrid";
+}
+/// True when `product` follows that naming ("<instance>.costgrid"): a planner given it as its
+/// map plans on the published CostGrid instead of inflating an occupancy grid itself.
+bool namesCostGrid(const std::string& product);
+
 /// How cells are classified and inflated. Distances in metres.
 struct CostParams {
   double occupiedThreshold = 0.65;  ///< p(occupied) above this: obstacle

@@ -1,10 +1,11 @@
 /// @file plan_params.h
-/// The parameters every planner on an occupancy-grid product shares (grid_astar, ompl_planner,
-/// planners written out of tree): the product, start and goal, and the cost grid
-/// (classification thresholds, safe and avoid zones, unknown cells) — declared, read and checked
-/// once so every planner applies exactly the same validity rule under the same names and
-/// defaults. And the glue they share: the product they need, the request, the cost grid rebuilt
-/// from the product, the zone counts of report().
+/// The parameters every planner on a grid product shares (grid_astar, ompl_planner, planners
+/// written out of tree): the product, start and goal, and the cost grid (classification
+/// thresholds, safe and avoid zones, unknown cells) — declared, read and checked once so every
+/// planner applies exactly the same validity rule under the same names and defaults; the zone
+/// group is also the mapper's that publishes a CostGrid (colored_2d_map). And the glue they
+/// share: the product they need, the request, the grid planned on (published, or rebuilt from an
+/// occupancy product), the zone counts of report().
 #pragma once
 
 #include <strata/grid/cost_grid.h>
@@ -15,6 +16,7 @@
 
 #include <mrpt/math/TPose2D.h>
 
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -23,26 +25,63 @@ namespace strata::grid {
 
 /// Declares map, start, goal.
 void declareGridRequestParams(ParamSchema& schema);
-/// Declares robot_radius, avoid_zone, avoid_cost, occupied_threshold, free_threshold, unknown,
-/// unknown_cost.
+/// Declares the zones of the robot: robot_radius, avoid_zone, avoid_cost, unknown, unknown_cost
+/// (the mapper that publishes a CostGrid, and planners that inflate an occupancy grid).
+void declareZoneParams(ParamSchema& schema);
+/// Declares occupied_threshold, free_threshold: how an occupancy grid's cells are classified.
+void declareCellClassParams(ParamSchema& schema);
+/// Both groups, as a planner declares them: zones, then thresholds.
 void declareCostGridParams(ParamSchema& schema);
+
+/// The zone group read into `cost` (thresholds untouched).
+void readZoneParams(const Params& params, CostParams& cost);
 
 struct GridPlanSettings {
   std::string map;  ///< product name
+  /// `map` names a published CostGrid (namesCostGrid()): it is planned on as published, and the
+  /// planner's own cost parameters are unused (`cost` keeps its defaults).
+  bool costGridMap = false;
   mrpt::math::TPose2D start, goal;
   CostParams cost;
 };
 
-/// Reads and checks both groups; throws ConfigError naming `configFile`, the section and key.
+/// Reads and checks the request and, unless `map` names a cost grid, the cost grid's parameters;
+/// throws ConfigError naming `configFile`, the section and key. With a cost grid as the map, a
+/// cost parameter set to anything but its default is a ConfigError naming the key (the robot and
+/// its zones are stated once, at the grid's publisher). A value equal to the default cannot be
+/// told from an unset key: a run folder's config.ini lists every key and must run again.
 GridPlanSettings readGridPlanParams(const Params& params, const std::string& configFile);
 
-/// The glue every grid planner shares: the product it needs, its configured request, the cost
-/// grid rebuilt from the product at each plan (returns the seconds it took; `grid` keeps its
-/// memory between plans), and the zone counts for report().
+/// The glue every grid planner shares: the product it needs (a CostGrid or a
+/// COccupancyGridMap2D), its configured request and the zone counts for report().
 std::vector<ProductDecl> gridProductNeeds(const GridPlanSettings& settings);
 PlanRequest configuredPlanRequest(const GridPlanSettings& settings, double timeBudget);
-double updateCostGrid(std::optional<CostGrid>& grid, const Products& products,
-                      const GridPlanSettings& settings, const std::string& consumer);
-void reportCostGrid(const std::optional<CostGrid>& grid, Report& report);
+
+/// The cost grid a grid planner plans on, refreshed at every plan() so that a map republished
+/// between plans is honoured: the published CostGrid itself when the map names one (shared, not
+/// copied), otherwise the planner's own, rebuilt in place from the occupancy product with its
+/// cost parameters (no allocation when the size is unchanged).
+class PlanningGrid {
+ public:
+  /// Fetch or rebuild; returns the seconds it took. Throws Error when the product is missing.
+  double update(const Products& products, const GridPlanSettings& settings,
+                const std::string& consumer);
+
+  /// The grid of the last update(), or nullptr before the first.
+  const CostGrid* get() const { return published_ ? published_.get() : own_ ? &*own_ : nullptr; }
+  const CostGrid& operator*() const { return *get(); }
+  const CostGrid* operator->() const { return get(); }
+  explicit operator bool() const { return get() != nullptr; }
+  /// True when the last update() took a published CostGrid (no inflation here).
+  bool published() const { return published_ != nullptr; }
+
+ private:
+  std::shared_ptr<const CostGrid> published_;
+  std::optional<CostGrid> own_;
+};
+
+/// Zone counts and the inflation time of the grid planned on, and whether this planner inflated
+/// it ("inflated") or planned on a published one ("published": its publisher's inflation time).
+void reportCostGrid(const PlanningGrid& grid, Report& report);
 
 }  // namespace strata::grid

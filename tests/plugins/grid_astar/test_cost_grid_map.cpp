@@ -1,0 +1,127 @@
+// grid_astar planning on a mapper's published cost grid (`<instance>.costgrid`): the same plan as
+// on the occupancy grid it was inflated from, no inflation of its own, and its own cost keys
+// refused.
+#include "plugin.h"
+
+#include <strata/errors.h>
+#include <strata/grid/cost_grid.h>
+#include <strata/products.h>
+#include <strata/testing.h>
+
+#include <mrpt/maps/COccupancyGridMap2D.h>
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <map>
+#include <string>
+#include <typeindex>
+
+using strata::grid_astar::GridAStarPlanner;
+using Values = std::map<std::string, std::string>;
+
+namespace {
+
+// 10 m x 8 m at 0.1 m: free inside, walls round it, a dividing wall with a door, an unknown patch.
+std::shared_ptr<mrpt::maps::COccupancyGridMap2D> room() {
+  auto m = std::make_shared<mrpt::maps::COccupancyGridMap2D>(0, 10, 0, 8, 0.1f);
+  m->fill(0.95f);
+  for (unsigned x = 0; x < m->getSizeX(); ++x) {
+    m->setCell(x, 0, 0.02f);
+    m->setCell(x, m->getSizeY() - 1, 0.02f);
+  }
+  for (unsigned y = 0; y < m->getSizeY(); ++y) {
+    m->setCell(0, y, 0.02f);
+    m->setCell(m->getSizeX() - 1, y, 0.02f);
+    if (y < 50 || y > 62) m->setCell(50, y, 0.02f);
+  }
+  for (unsigned x = 70; x < 90; ++x)
+    for (unsigned y = 10; y < 20; ++y) m->setCell(x, y, 0.5f);
+  return m;
+}
+
+Values request(const std::string& map) {
+  return {{"map", map}, {"start", "1.5 1.5 0"}, {"goal", "8.5 3 0"}};
+}
+
+}  // namespace
+
+TEST(GridAStarOnCostGrid, SamePlanAsOnTheOccupancyGridWithoutInflatingAgain) {
+  strata::Products products;
+  const auto occupancy = room();
+  strata::grid::CostParams cost;
+  cost.robotRadius = 0.45;
+  cost.avoidWidth = 0.5;
+  cost.unknown = strata::grid::UnknownPolicy::Lethal;
+  products.put("m.grid", occupancy, "m");
+  products.put("m.costgrid",
+               std::make_shared<strata::grid::CostGrid>(
+                   strata::grid::CostGrid::fromOccupancy(*occupancy, cost)),
+               "m");
+
+  Values own = request("m.grid");
+  own["robot_radius"] = "0.45";
+  own["avoid_zone"] = "0.5";
+  own["unknown"] = "lethal";
+  strata::testing::Harness<GridAStarPlanner> inflating(own, &products, "inflating");
+  strata::testing::Harness<GridAStarPlanner> onCostGrid(request("m.costgrid"), &products, "shared");
+
+  const auto needs = onCostGrid.plugin().needs();
+  ASSERT_EQ(needs.size(), 1u);
+  EXPECT_EQ(needs[0].name, "m.costgrid");
+  EXPECT_EQ(needs[0].type, std::type_index(typeid(strata::grid::CostGrid)));
+
+  const auto a = inflating.plugin().plan(inflating.plugin().configuredRequest());
+  const auto b = onCostGrid.plugin().plan(onCostGrid.plugin().configuredRequest());
+  ASSERT_EQ(a.status, strata::PlanStatus::Found) << a.message;
+  ASSERT_EQ(b.status, strata::PlanStatus::Found) << b.message;
+  ASSERT_EQ(a.path.size(), b.path.size());
+  for (std::size_t i = 0; i < a.path.size(); ++i) {
+    EXPECT_EQ(a.path[i].x, b.path[i].x) << i;
+    EXPECT_EQ(a.path[i].y, b.path[i].y) << i;
+  }
+  // The published grid is planned on as it is: not a copy, not inflated again.
+  EXPECT_EQ(onCostGrid.plugin().lastGrid().get(),
+            products.find<strata::grid::CostGrid>("m.costgrid").get());
+  EXPECT_TRUE(onCostGrid.plugin().lastGrid().published());
+  EXPECT_FALSE(inflating.plugin().lastGrid().published());
+  const auto rb = onCostGrid.plugin().report();
+  EXPECT_EQ(rb.texts.at("cost_grid"), "published");
+  EXPECT_EQ(inflating.plugin().report().texts.at("cost_grid"), "inflated");
+  EXPECT_EQ(rb.numbers.at("cells_safe_zone"),
+            inflating.plugin().report().numbers.at("cells_safe_zone"));
+  onCostGrid.finish();  // plan.png from the published grid
+  EXPECT_TRUE(std::filesystem::exists(onCostGrid.outputDir() + "/plan.png"));
+  std::filesystem::remove_all(inflating.outputDir());
+  std::filesystem::remove_all(onCostGrid.outputDir());
+}
+
+TEST(GridAStarOnCostGrid, ItsOwnCostKeysAreAConfigErrorNamingTheKey) {
+  strata::Products products;
+  for (const auto& [key, value] : Values{{"robot_radius", "0.45"},
+                                         {"avoid_zone", "0.2"},
+                                         {"avoid_cost", "3"},
+                                         {"unknown", "lethal"},
+                                         {"unknown_cost", "2"},
+                                         {"occupied_threshold", "0.7"},
+                                         {"free_threshold", "0.3"}}) {
+    Values v = request("m.costgrid");
+    v[key] = value;
+    try {
+      strata::testing::Harness<GridAStarPlanner> h(v, &products);
+      ADD_FAILURE() << key << " accepted";
+      std::filesystem::remove_all(h.outputDir());
+    } catch (const strata::ConfigError& e) {
+      EXPECT_EQ(e.key(), key);
+      EXPECT_NE(std::string(e.what()).find("cost grid"), std::string::npos) << e.what();
+    }
+  }
+  // A default value is what a run folder's config.ini lists for every key: it runs again.
+  Values v = request("m.costgrid");
+  v["robot_radius"] = "0.3";
+  v["unknown"] = "avoid";
+  strata::testing::Harness<GridAStarPlanner> h(v, &products);
+  std::filesystem::remove_all(h.outputDir());
+  // Planning before the cost grid is published is a wiring error, not a plan status.
+  EXPECT_THROW(h.plugin().plan(h.plugin().configuredRequest()), strata::Error);
+}
