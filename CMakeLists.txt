@@ -71,6 +71,8 @@ foreach(dir ${strata_plugin_dirs})
   endif()
 endforeach()
 
+add_subdirectory(tools)
+
 if(STRATA_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)

@@ -1,7 +1,5 @@
 strata_add_core(carmen_source
   SOURCES carmen_reader.cpp carmen_frames.cpp
   LIBRARIES strata::framework mrpt::obs)
-target_compile_options(strata_carmen_source_core PRIVATE -Wall -Wextra)
 
 strata_add_plugin(carmen_source SOURCES plugin.cpp LIBRARIES strata_carmen_source_core)
-target_compile_options(strata_carmen_source PRIVATE -Wall -Wextra)

@@ -5,7 +5,5 @@
 strata_add_core(colored_2d_map
   SOURCES colored_map.cpp obstacle_grid.cpp map_render.cpp
   LIBRARIES strata::grid mrpt::maps mrpt::obs mrpt::img strata::framework)
-target_compile_options(strata_colored_2d_map_core PRIVATE -Wall -Wextra)
 
 strata_add_plugin(colored_2d_map SOURCES plugin.cpp LIBRARIES strata_colored_2d_map_core)
-target_compile_options(strata_colored_2d_map PRIVATE -Wall -Wextra)

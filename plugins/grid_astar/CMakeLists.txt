@@ -5,7 +5,5 @@
 strata_add_core(grid_astar
   SOURCES astar.cpp smoothing.cpp grid_planner.cpp
   LIBRARIES strata::grid)
-target_compile_options(strata_grid_astar_core PRIVATE -Wall -Wextra)
 
 strata_add_plugin(grid_astar SOURCES plugin.cpp LIBRARIES strata_grid_astar_core)
-target_compile_options(strata_grid_astar PRIVATE -Wall -Wextra)

@@ -6,8 +6,6 @@ strata_add_core(layered_contours
   SOURCES layers.cpp initial_segments.cpp active_contour.cpp contours.cpp
   LIBRARIES mrpt::maps mrpt::math opencv_core opencv_imgproc)
 target_include_directories(strata_layered_contours_core PUBLIC ${OpenCV_INCLUDE_DIRS})
-target_compile_options(strata_layered_contours_core PRIVATE -Wall -Wextra)
 
 strata_add_plugin(layered_contours SOURCES plugin.cpp
   LIBRARIES strata_layered_contours_core opencv_imgcodecs mrpt::maps)
-target_compile_options(strata_layered_contours PRIVATE -Wall -Wextra)

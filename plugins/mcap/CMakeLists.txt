@@ -7,7 +7,5 @@ pkg_check_modules(STRATA_MCAP_ZSTD REQUIRED IMPORTED_TARGET libzstd)
 strata_add_core(mcap
   SOURCES mcap_records.cpp mcap_reader.cpp mcap_file_writer.cpp ros2_definitions.cpp
   LIBRARIES strata::rosmsg ZLIB::ZLIB PkgConfig::STRATA_MCAP_LZ4 PkgConfig::STRATA_MCAP_ZSTD)
-target_compile_options(strata_mcap_core PRIVATE -Wall -Wextra)
 
 strata_add_plugin(mcap SOURCES plugin.cpp LIBRARIES strata_mcap_core)
-target_compile_options(strata_mcap PRIVATE -Wall -Wextra)

@@ -9,7 +9,5 @@ strata_add_core(model_localizer
           observations.cpp
   LIBRARIES strata::framework mrpt::obs mrpt::img mrpt::poses ${OpenCV_LIBS})
 target_include_directories(strata_model_localizer_core PUBLIC ${OpenCV_INCLUDE_DIRS})
-target_compile_options(strata_model_localizer_core PRIVATE -Wall -Wextra)
 
 strata_add_plugin(model_localizer SOURCES plugin.cpp LIBRARIES strata_model_localizer_core)
-target_compile_options(strata_model_localizer PRIVATE -Wall -Wextra)

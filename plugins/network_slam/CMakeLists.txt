@@ -17,7 +17,6 @@ if(mrpt-graphslam_FOUND)
 endif()
 
 strata_add_core(network_slam SOURCES ${network_slam_sources} LIBRARIES ${network_slam_libraries})
-target_compile_options(strata_network_slam_core PRIVATE -Wall -Wextra)
 if(mrpt-graphslam_FOUND)
   target_compile_definitions(strata_network_slam_core PRIVATE STRATA_NETWORK_SLAM_HAVE_GRAPHSLAM)
 else()
@@ -25,4 +24,3 @@ else()
 endif()
 
 strata_add_plugin(network_slam SOURCES plugin.cpp LIBRARIES strata_network_slam_core)
-target_compile_options(strata_network_slam PRIVATE -Wall -Wextra)

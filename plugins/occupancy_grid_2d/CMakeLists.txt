@@ -4,8 +4,6 @@
 strata_add_core(occupancy_grid_2d
   SOURCES grid_builder.cpp
   LIBRARIES mrpt::maps mrpt::obs strata::framework)
-target_compile_options(strata_occupancy_grid_2d_core PRIVATE -Wall -Wextra)
 
 strata_add_plugin(occupancy_grid_2d SOURCES plugin.cpp
   LIBRARIES strata_occupancy_grid_2d_core strata::grid)
-target_compile_options(strata_occupancy_grid_2d PRIVATE -Wall -Wextra)

@@ -8,7 +8,5 @@ strata_add_core(omnistereo_points
   SOURCES disparity.cpp triangulation.cpp range_scan_output.cpp image_input.cpp debug_images.cpp
   LIBRARIES strata::framework mrpt::obs mrpt::img ${OpenCV_LIBS})
 target_include_directories(strata_omnistereo_points_core PUBLIC ${OpenCV_INCLUDE_DIRS})
-target_compile_options(strata_omnistereo_points_core PRIVATE -Wall -Wextra)
 
 strata_add_plugin(omnistereo_points SOURCES plugin.cpp LIBRARIES strata_omnistereo_points_core)
-target_compile_options(strata_omnistereo_points PRIVATE -Wall -Wextra)

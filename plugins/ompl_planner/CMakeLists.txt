@@ -20,7 +20,5 @@ strata_add_core(ompl_planner
   LIBRARIES strata::grid ${STRATA_OMPL_LIBRARY})
 # OMPL's headers (only its own folder, not /usr/include) as system headers: -Wextra is about ours.
 target_include_directories(strata_ompl_planner_core SYSTEM PUBLIC ${OMPL_INCLUDE_DIR})
-target_compile_options(strata_ompl_planner_core PRIVATE -Wall -Wextra)
 
 strata_add_plugin(ompl_planner SOURCES plugin.cpp LIBRARIES strata_ompl_planner_core)
-target_compile_options(strata_ompl_planner PRIVATE -Wall -Wextra)

@@ -12,7 +12,5 @@ strata_add_core(scan_import
   LIBRARIES strata::framework mrpt::maps mrpt::obs mrpt::poses mrpt::img
             opencv_core opencv_imgproc opencv_imgcodecs)
 target_include_directories(strata_scan_import_core PRIVATE ${OpenCV_INCLUDE_DIRS})
-target_compile_options(strata_scan_import_core PRIVATE -Wall -Wextra)
 
 strata_add_plugin(scan_import SOURCES plugin.cpp LIBRARIES strata_scan_import_core)
-target_compile_options(strata_scan_import PRIVATE -Wall -Wextra)

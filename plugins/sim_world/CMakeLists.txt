@@ -7,10 +7,8 @@ strata_add_core(sim_world
           omnistereo.cpp odometry.cpp ray_labels.cpp occupancy.cpp
           robot_simulator.cpp render.cpp
   LIBRARIES strata::framework mrpt::maps mrpt::obs mrpt::poses mrpt::img)
-target_compile_options(strata_sim_world_core PRIVATE -Wall -Wextra)
 
 strata_add_plugin(sim_world SOURCES plugin.cpp LIBRARIES strata_sim_world_core)
-target_compile_options(strata_sim_world PRIVATE -Wall -Wextra)
 
 # Pictures of a world and of one observation of each sensor, for a person to check by eye.
 add_executable(sim_world_render render_tool.cpp)

@@ -7,7 +7,5 @@ strata_add_core(virtual_scans
           debug_images.cpp row_alignment.cpp
           surface_check.cpp
   LIBRARIES strata::framework mrpt::maps mrpt::obs mrpt::poses mrpt::img)
-target_compile_options(strata_virtual_scans_core PRIVATE -Wall -Wextra)
 
 strata_add_plugin(virtual_scans SOURCES plugin.cpp LIBRARIES strata_virtual_scans_core)
-target_compile_options(strata_virtual_scans PRIVATE -Wall -Wextra)

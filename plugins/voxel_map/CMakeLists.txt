@@ -9,7 +9,5 @@ strata_add_core(voxel_map
   LIBRARIES strata::framework mrpt::maps mrpt::obs mrpt::opengl mrpt::io mrpt::serialization
             mrpt::img ${OCTOMAP_LIBRARIES})
 target_include_directories(strata_voxel_map_core SYSTEM PUBLIC ${OCTOMAP_INCLUDE_DIRS})
-target_compile_options(strata_voxel_map_core PRIVATE -Wall -Wextra)
 
 strata_add_plugin(voxel_map SOURCES plugin.cpp LIBRARIES strata_voxel_map_core)
-target_compile_options(strata_voxel_map PRIVATE -Wall -Wextra)

@@ -16,3 +16,14 @@ if("sim_world" IN_LIST strata_built_plugins AND "virtual_scans" IN_LIST strata_b
             ${CMAKE_CURRENT_BINARY_DIR}/work_planner ${PROJECT_SOURCE_DIR}/datasets/worlds/campus.world)
   set_tests_properties(sdk.out_of_tree_planner PROPERTIES LABELS system TIMEOUT 600)
 endif()
+
+# The CMake helpers refuse a plugin or a core that links another plugin's private core.
+foreach(which plugin core)
+  add_test(NAME sdk.${which}_links_other_core_refused
+    COMMAND ${CMAKE_COMMAND} -S ${CMAKE_CURRENT_SOURCE_DIR}/other_core_refused
+            -B ${CMAKE_CURRENT_BINARY_DIR}/other_core_refused_${which} -DWHICH=${which}
+            -DSTRATA_PLUGIN_CMAKE=${PROJECT_SOURCE_DIR}/cmake/StrataPlugin.cmake)
+  set_tests_properties(sdk.${which}_links_other_core_refused PROPERTIES LABELS unit
+    PASS_REGULAR_EXPRESSION "strata_add_${which}\\(my_planner\\): LIBRARIES names[ \n]+strata_grid_astar_core"
+    FAIL_REGULAR_EXPRESSION "did not refuse")
+endforeach()

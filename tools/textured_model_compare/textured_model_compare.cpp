@@ -6,13 +6,13 @@
 //   textured_model_compare WORLD MODEL_DIR OUT_DIR "x y z yaw pitch roll" [W H HFOV]
 //
 // Exit codes: 0 ok, 2 usage, 3 bad data.
-#include "model.h"
-#include "render.h"
 
-// The simulator's headers by path: its render.h has the same name as ours.
-#include "../sim_world/render.h"
-#include "../sim_world/scene.h"
-#include "../sim_world/world_parser.h"
+// Both plugins' cores by path (a tool, like a test, may link any core).
+#include "sim_world/render.h"
+#include "sim_world/scene.h"
+#include "sim_world/world_parser.h"
+#include "textured_model/model.h"
+#include "textured_model/render.h"
 
 #include <strata/errors.h>
 #include <strata/params.h>
