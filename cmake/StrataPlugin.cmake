@@ -55,13 +55,15 @@ endfunction()
 #
 # A plugin's algorithm core as a static library `strata_<name>_core`, linked by the plugin and by
 # its unit tests (which then need no host), with -Wall -Wextra. LIBRARIES may not name another
-# plugin's core.
+# plugin's core. It exports the plugins/ folder, not its own: code outside the plugin (tests,
+# benchmarks, tools) includes its headers by path, `#include "grid_astar/astar.h"`, so that the
+# plugins' same-named headers (plugin.h, render.h, options.h, ...) never collide.
 function(strata_add_core name)
   cmake_parse_arguments(ARG "" "" "SOURCES;LIBRARIES" ${ARGN})
   _strata_refuse_other_cores(strata_add_core ${name} ${ARG_LIBRARIES})
   set(target strata_${name}_core)
   add_library(${target} STATIC ${ARG_SOURCES})
-  target_include_directories(${target} PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+  target_include_directories(${target} PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
   target_link_libraries(${target} PUBLIC ${ARG_LIBRARIES})
   set_target_properties(${target} PROPERTIES POSITION_INDEPENDENT_CODE ON)
   _strata_warnings(${target})

@@ -12,16 +12,16 @@
 //     truly occupied, obstacle cells under canopies or the cross bar).
 // Usage: bench_colored_2d_map [--repeats N] [--positions N]
 #include "campus_score.h"
-#include "colored_map.h"
-#include "grid_builder.h"
-#include "obstacle_grid.h"
-#include "perception.h"
-#include "rotating_laser.h"
-#include "route.h"
-#include "scan_adapter.h"
-#include "scan_output.h"
-#include "scene.h"
-#include "world_parser.h"
+#include "colored_2d_map/colored_map.h"
+#include "colored_2d_map/obstacle_grid.h"
+#include "occupancy_grid_2d/grid_builder.h"
+#include "sim_world/rotating_laser.h"
+#include "sim_world/route.h"
+#include "sim_world/scene.h"
+#include "sim_world/world_parser.h"
+#include "virtual_scans/perception.h"
+#include "virtual_scans/scan_adapter.h"
+#include "virtual_scans/scan_output.h"
 
 #include <algorithm>
 #include <cstdio>

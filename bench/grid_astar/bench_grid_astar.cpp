@@ -5,8 +5,8 @@
 //     (f, cell) pairs, bounds checks per neighbour, no tie-breaking), same cost model.
 // Times are thread CPU time (user + system) unless --wall.
 // Usage: bench_grid_astar [--repeats N] [--seed S] [--png DIR] [--wall]
-#include "astar.h"
-#include "grid_planner.h"
+#include "grid_astar/astar.h"
+#include "grid_astar/grid_planner.h"
 
 #include <strata/grid/cost_grid.h>
 #include <strata/grid/render.h>

@@ -13,9 +13,9 @@
 //
 // Usage: bench_icp_odometry [--log FILE.clf[.bz2]] [--relations FILE] [--icp-slam PATH]
 //                           [--config INI] [--work DIR] [--set key=value]...
-#include "carmen_frames.h"
-#include "icp_odometry.h"
-#include "options.h"
+#include "carmen_source/carmen_frames.h"
+#include "icp_odometry/icp_odometry.h"
+#include "icp_odometry/options.h"
 
 #include <strata/errors.h>
 #include <strata/evaluation.h>

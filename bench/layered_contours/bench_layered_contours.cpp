@@ -5,10 +5,10 @@
 // the control points to the true boundary of their layer (initial and final) against 10 cm.
 //
 // Usage: bench_layered_contours [key=value ...]   (keys of `strata describe layered_contours`)
-#include "active_contour.h"
-#include "contours.h"
+#include "layered_contours/active_contour.h"
+#include "layered_contours/contours.h"
+#include "layered_contours/plugin.h"
 #include "office_scene.h"
-#include "plugin.h"
 
 #include <strata/testing.h>
 

@@ -6,19 +6,19 @@
 //
 //   bench_model_localizer [--rawlog FILE] [--model DIR] [--stereo sgbm|truth|none]
 //                         [--out DIR] [--texture-render N] [--set key=value]...
-#include "localizer_core.h"
-#include "model_files.h"
+#include "model_localizer/localizer_core.h"
+#include "model_localizer/model_files.h"
+#include "model_localizer/plugin.h"
 #include "office_model.h"
-#include "plugin.h"
 
-#include "rawlog_reader.h"
-#include "world_parser.h"
+#include "rawlog_source/rawlog_reader.h"
+#include "sim_world/world_parser.h"
 
 #if BENCH_HAVE_OMNISTEREO_POINTS
-#include "disparity.h"
-#include "image_input.h"
-#include "range_scan_output.h"
-#include "triangulation.h"
+#include "omnistereo_points/disparity.h"
+#include "omnistereo_points/image_input.h"
+#include "omnistereo_points/range_scan_output.h"
+#include "omnistereo_points/triangulation.h"
 #endif
 
 #include <strata/camera_models.h>

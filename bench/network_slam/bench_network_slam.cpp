@@ -10,10 +10,10 @@
 //   key=value: network_slam parameters (e.g. matcher=icp solver=mrpt_spa node_distance=0.3)
 //   --pairs:   instead, the pairwise accuracy of IDC and CICP on the local relations
 //   --out DIR: write both trajectories (TUM), the graph, its PNG and the relation errors
-#include "carmen_frames.h"
-#include "graph_image.h"
-#include "options.h"
-#include "scan.h"
+#include "carmen_source/carmen_frames.h"
+#include "network_slam/graph_image.h"
+#include "network_slam/options.h"
+#include "network_slam/scan.h"
 
 #include <strata/evaluation.h>
 #include <strata/frame.h>

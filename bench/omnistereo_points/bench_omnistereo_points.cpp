@@ -10,14 +10,14 @@
 // variant against the simulator's true ranges is printed beside its time.
 //
 //   bench_omnistereo_points [--repeat N] [--positions K]
-#include "disparity.h"
-#include "image_input.h"
-#include "range_scan_output.h"
-#include "triangulation.h"
+#include "omnistereo_points/disparity.h"
+#include "omnistereo_points/image_input.h"
+#include "omnistereo_points/range_scan_output.h"
+#include "omnistereo_points/triangulation.h"
 
-#include "omnistereo.h"
-#include "route.h"
-#include "world_parser.h"
+#include "sim_world/omnistereo.h"
+#include "sim_world/route.h"
+#include "sim_world/world_parser.h"
 
 #include <opencv2/core/utility.hpp>
 #include <opencv2/imgproc.hpp>

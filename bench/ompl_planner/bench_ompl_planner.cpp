@@ -9,11 +9,11 @@
 // i.e. flood fill, OMPL setup and search).
 // Usage: bench_ompl_planner [--budget S] [--seeds N] [--iterations N]
 #include <strata/grid/cost_grid.h>
-#include "grid_planner.h"
-#include "sampling_planner.h"
+#include "grid_astar/grid_planner.h"
+#include "ompl_planner/sampling_planner.h"
 
-#include "occupancy.h"
-#include "world_parser.h"
+#include "sim_world/occupancy.h"
+#include "sim_world/world_parser.h"
 
 #include <algorithm>
 #include <chrono>

@@ -12,7 +12,7 @@
 //                                          ../shared/datasets/radish/{intel,fr079,aces}.rawlog)
 //   bench_rawlog_read --only anchor|ours FILE [passes]   in-process passes, for profilers
 
-#include "rawlog_reader.h"
+#include "rawlog_source/rawlog_reader.h"
 
 #include <mrpt/obs/CRawlog.h>
 

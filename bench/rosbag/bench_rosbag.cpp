@@ -9,8 +9,8 @@
 // compare: count, stamps, sensor poses, ranges (ours at 1 mm from the points, theirs at 1 cm
 // in 360 azimuth bins).
 //   bench_rosbag [--rounds N]
-#include "rawlog_reader.h"
-#include "rosbag_source.h"
+#include "rawlog_source/rawlog_reader.h"
+#include "ros1/rosbag_source.h"
 
 #include <strata/testing.h>
 

@@ -7,12 +7,12 @@
 //     ranges within the grid resolution, and the time ratio.
 //
 //   bench_sim_world [--worlds DIR] [--repeat N] [--cell M]
-#include "lrf.h"
-#include "occupancy.h"
-#include "omnistereo.h"
-#include "rotating_laser.h"
-#include "route.h"
-#include "world_parser.h"
+#include "sim_world/lrf.h"
+#include "sim_world/occupancy.h"
+#include "sim_world/omnistereo.h"
+#include "sim_world/rotating_laser.h"
+#include "sim_world/route.h"
+#include "sim_world/world_parser.h"
 
 #include <mrpt/maps/COccupancyGridMap2D.h>
 

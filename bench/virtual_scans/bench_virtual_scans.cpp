@@ -7,18 +7,18 @@
 //   e.g. the Hannover1 scans (docs/scan-import.md), written as a rawlog by
 //   build/bin/strata convert ../shared/datasets/hannover1 -o /tmp/hannover1.rawlog
 //       --set "source.pose_correction=0 0 0 20.8 0 0"
-#include "object_classification.h"
-#include "perception.h"
-#include "rawlog_reader.h"
-#include "scan_adapter.h"
-#include "scan_output.h"
+#include "rawlog_source/rawlog_reader.h"
 #include "synthetic_scene.h"
+#include "virtual_scans/object_classification.h"
+#include "virtual_scans/perception.h"
+#include "virtual_scans/scan_adapter.h"
+#include "virtual_scans/scan_output.h"
 
 #ifdef STRATA_VS_BENCH_CAMPUS
-#include "rotating_laser.h"
-#include "route.h"
-#include "scene.h"
-#include "world_parser.h"
+#include "sim_world/rotating_laser.h"
+#include "sim_world/route.h"
+#include "sim_world/scene.h"
+#include "sim_world/world_parser.h"
 #endif
 
 #include <time.h>

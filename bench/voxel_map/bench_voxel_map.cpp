@@ -13,7 +13,7 @@
 //   bench_voxel_map [observations] [full|ours|back] [rounds]   (for profiling: "ours" only our
 //   integrations, the first run and five more; "back" only the back walks, ten times)
 #include "office_observations.h"
-#include "voxel_mapper.h"
+#include "voxel_map/voxel_mapper.h"
 
 #include <strata/cell_key.h>
 

@@ -1,9 +1,9 @@
 // Fuzz target: a ROS bag 2.0 (ros1/bag_reader.h, on the memory buffer: chunks uncompressed, bz2
 // or lz4, the index section, connection records), described and read to its end through the
 // recording core as rosbag_source does (recording_target.h).
-#include "bag_reader.h"
 #include "recording_target.h"
-#include "ros1_types.h"
+#include "ros1/bag_reader.h"
+#include "ros1/ros1_types.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   strata::fuzz::readRecording(data, size, [](const std::uint8_t* d, std::size_t n) {

@@ -1,7 +1,7 @@
 // Fuzz target: a CARMEN log, plain, gzip or bzip2 (carmen_source/carmen_frames.h:
 // CarmenFrameReader over carmen_reader.h), read to its end as carmen_source does: every
 // laser line becomes an MRPT scan and a frame. Documented rejection: strata::DataError.
-#include "carmen_frames.h"
+#include "carmen_source/carmen_frames.h"
 #include "fuzz_input.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {

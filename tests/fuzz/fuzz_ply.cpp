@@ -2,7 +2,7 @@
 // readPly), then what pointcloud_source does with the scan (scan_pipeline.h). Documented
 // rejection: strata::DataError.
 #include "fuzz_input.h"
-#include "ply_format.h"
+#include "scan_import/ply_format.h"
 #include "scan_pipeline.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {

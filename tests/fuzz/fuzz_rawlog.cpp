@@ -12,7 +12,7 @@
 // throwing) and run_fuzz.sh's allocator options (allocations above 256 MiB fail, as on a small
 // machine).
 #include "fuzz_input.h"
-#include "rawlog_reader.h"
+#include "rawlog_source/rawlog_reader.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   static strata::fuzz::InputFile file("log.rawlog");

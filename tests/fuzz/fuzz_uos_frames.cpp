@@ -1,9 +1,9 @@
 // Fuzz target: a slam6D `.frames` file (scan_import/uos_format.h: readUosFramesLast) and the
 // pose made of its last matrix (frame_conversion.h: poseFromTdtkMatrix). Documented rejection:
 // strata::DataError.
-#include "frame_conversion.h"
 #include "fuzz_input.h"
-#include "uos_format.h"
+#include "scan_import/frame_conversion.h"
+#include "scan_import/uos_format.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   static strata::fuzz::InputFile file("scan000.frames");

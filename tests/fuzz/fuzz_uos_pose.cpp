@@ -1,8 +1,8 @@
 // Fuzz target: a uos `.pose` file (scan_import/uos_format.h: readUosPose) and the pose made of
 // it (frame_conversion.h: poseFromTdtk). Documented rejection: strata::DataError.
-#include "frame_conversion.h"
 #include "fuzz_input.h"
-#include "uos_format.h"
+#include "scan_import/frame_conversion.h"
+#include "scan_import/uos_format.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   static strata::fuzz::InputFile file("scan000.pose");

@@ -1,8 +1,8 @@
 // Fuzz target: a uos `.3d` scan file (scan_import/uos_format.h: readUosScan), then what
 // uos_source does with the scan (scan_pipeline.h). Documented rejection: strata::DataError.
 #include "fuzz_input.h"
+#include "scan_import/uos_format.h"
 #include "scan_pipeline.h"
-#include "uos_format.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   static strata::fuzz::InputFile file("scan000.3d");

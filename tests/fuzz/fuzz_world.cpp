@@ -1,9 +1,9 @@
 // Fuzz target: a `.world` file (sim_world/world_parser.h: parseWorld, on the buffer), then what
 // sim_robot does with a world it accepted: sample every route's positions and build the ray
 // casting scene. Documented rejection: sim_world::WorldFormatError (a strata::DataError).
-#include "route.h"
-#include "scene.h"
-#include "world_parser.h"
+#include "sim_world/route.h"
+#include "sim_world/scene.h"
+#include "sim_world/world_parser.h"
 
 #include <cstddef>
 #include <cstdint>

@@ -2,8 +2,8 @@
 // then what pointcloud_source does with each scan (scan_pipeline.h). Documented rejection:
 // strata::DataError.
 #include "fuzz_input.h"
+#include "scan_import/xyz_format.h"
 #include "scan_pipeline.h"
-#include "xyz_format.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   static strata::fuzz::InputFile file("scan.xyz");

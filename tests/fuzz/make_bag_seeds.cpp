@@ -2,8 +2,8 @@
 // (rosbag_storage) with each chunk compression, and a cut slice of every bag the generated
 // worlds have (datasets/worlds/generated/*.bag, when generate_rawlogs.sh made them).
 //   strata_fuzz_bag_seeds <generated dir> <output dir>
-#include "bag_writer.h"
 #include "recording_seeds.h"
+#include "ros1/bag_writer.h"
 
 namespace fs = std::filesystem;
 

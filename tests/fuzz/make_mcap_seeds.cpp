@@ -1,7 +1,7 @@
 // Seeds of fuzz_mcap: the seed recording (recording_seeds.h) written by mcap_writer's sink (what
 // `strata convert` writes) with each chunk compression.
 //   strata_fuzz_mcap_seeds <output dir>
-#include "mcap_file_writer.h"
+#include "mcap/mcap_file_writer.h"
 #include "recording_seeds.h"
 
 namespace fs = std::filesystem;

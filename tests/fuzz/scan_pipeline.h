@@ -5,10 +5,10 @@
 /// reader lets through (huge, tiny or non-finite coordinates) are fuzzed where they are used.
 #pragma once
 
-#include "observations.h"
-#include "organise.h"
-#include "return_filter.h"
-#include "scan_data.h"
+#include "scan_import/observations.h"
+#include "scan_import/organise.h"
+#include "scan_import/return_filter.h"
+#include "scan_import/scan_data.h"
 
 #include <strata/errors.h>
 

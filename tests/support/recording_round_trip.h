@@ -2,7 +2,7 @@
 // against the original, and two runs' trajectories.
 #pragma once
 
-#include "rawlog_reader.h"
+#include "rawlog_source/rawlog_reader.h"
 #include "strata_test_support.h"
 
 #include <mrpt/obs/CObservation2DRangeScan.h>

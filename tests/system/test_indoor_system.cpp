@@ -4,8 +4,8 @@
 // that model. Checked against the true world: the obstacle voxels of the map's .bt against the
 // world's true occupancy at 5 cm within the observed region (the voxels the map knows), exactly
 // and within one voxel, and Table I's success rates against the paper's.
-#include "occupancy.h"
-#include "world_parser.h"
+#include "sim_world/occupancy.h"
+#include "sim_world/world_parser.h"
 
 #include "strata_test_support.h"
 

@@ -4,9 +4,9 @@
 // 1.25 m) into contact with a solid, the paths along the route's north side drive under the
 // monument's cross bar (which the shortest route does), and the paths across the bike rack go
 // around the bikes, under a rack tree's canopy.
-#include "occupancy.h"
-#include "scene.h"
-#include "world_parser.h"
+#include "sim_world/occupancy.h"
+#include "sim_world/scene.h"
+#include "sim_world/world_parser.h"
 
 #include "strata_test_support.h"
 

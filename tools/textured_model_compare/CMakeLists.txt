@@ -8,5 +8,4 @@ endif()
 add_executable(textured_model_compare textured_model_compare.cpp)
 target_link_libraries(textured_model_compare PRIVATE strata_textured_model_core
                       strata_sim_world_core)
-target_include_directories(textured_model_compare PRIVATE ${PROJECT_SOURCE_DIR}/plugins)
 target_compile_options(textured_model_compare PRIVATE -Wall -Wextra)

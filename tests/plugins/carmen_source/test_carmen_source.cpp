@@ -1,6 +1,6 @@
 // Unit tests of the CARMEN reader on logs written by the tests.
-#include "carmen_frames.h"
-#include "carmen_source_plugin.h"
+#include "carmen_source/carmen_frames.h"
+#include "carmen_source/carmen_source_plugin.h"
 #include "carmen_test_util.h"
 
 #include <strata/errors.h>

@@ -1,5 +1,5 @@
 // The CARMEN reader on the real ACES log (Radish), checked against aces.relations.
-#include "carmen_frames.h"
+#include "carmen_source/carmen_frames.h"
 
 #include <strata/errors.h>
 

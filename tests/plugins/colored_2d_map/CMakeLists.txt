@@ -4,7 +4,6 @@ strata_add_test(test_colored_2d_map
   SOURCES test_colored_2d_map.cpp ${PROJECT_SOURCE_DIR}/plugins/colored_2d_map/plugin.cpp
   LIBRARIES strata_colored_2d_map_core strata::framework
   LABELS unit)
-target_include_directories(test_colored_2d_map PRIVATE ${PROJECT_SOURCE_DIR}/plugins)
 
 # The simulated campus through the `strata` command (true poses, and network_slam's; grid_astar
 # on the grid), scored against sim_world's true occupancy (its core is linked for the ground

@@ -4,7 +4,7 @@
 /// by default: p(occupied) > 0.65 obstacle, < 0.4 drivable, unknown between.
 #pragma once
 
-#include "occupancy.h"
+#include "sim_world/occupancy.h"
 
 #include <mrpt/maps/COccupancyGridMap2D.h>
 

@@ -9,10 +9,10 @@
 // - grid_astar plans on the published grid, checked collision-free against the true world;
 // - with network_slam's poses (campus_colored_map_slam.ini): nodes on its final trajectory.
 #include "campus_score.h"
-#include "occupancy.h"
-#include "route.h"
-#include "scene.h"
-#include "world_parser.h"
+#include "sim_world/occupancy.h"
+#include "sim_world/route.h"
+#include "sim_world/scene.h"
+#include "sim_world/world_parser.h"
 
 #include <mrpt/io/CFileGZInputStream.h>
 #include <mrpt/maps/COccupancyGridMap2D.h>

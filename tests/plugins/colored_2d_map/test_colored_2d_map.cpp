@@ -3,9 +3,9 @@
 // a ray-cast room whose true walls are known analytically.
 #include "colored_2d_map/plugin.h"
 
-#include "colored_map.h"
-#include "map_render.h"
-#include "obstacle_grid.h"
+#include "colored_2d_map/colored_map.h"
+#include "colored_2d_map/map_render.h"
+#include "colored_2d_map/obstacle_grid.h"
 
 #include <strata/errors.h>
 #include <strata/frame.h>

@@ -1,7 +1,7 @@
 // grid_astar planning on a mapper's published cost grid (`<instance>.costgrid`): the same plan as
 // on the occupancy grid it was inflated from, no inflation of its own, and its own cost keys
 // refused.
-#include "plugin.h"
+#include "grid_astar/plugin.h"
 
 #include <strata/errors.h>
 #include <strata/grid/cost_grid.h>

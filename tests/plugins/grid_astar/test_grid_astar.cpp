@@ -1,9 +1,9 @@
 // Tests of the grid_astar core (A*, spline repair) and its plugin glue; the cost grid, its zones
 // and the segment check are strata::grid's (tests/framework/grid).
-#include "astar.h"
-#include "grid_planner.h"
-#include "plugin.h"
-#include "smoothing.h"
+#include "grid_astar/astar.h"
+#include "grid_astar/grid_planner.h"
+#include "grid_astar/plugin.h"
+#include "grid_astar/smoothing.h"
 
 #include "grid_test_maps.h"
 

@@ -1,8 +1,8 @@
 // grid_astar on a real map: MRPT's 2006-MalagaCampus.gridmap.gz (Debian mrpt-common, 1888 x 2738
 // cells at 8 cm, built from a campus survey), planned through the plugin across its largest
 // distance, checked against a textbook Dijkstra and for collisions.
-#include "plugin.h"
-#include "smoothing.h"
+#include "grid_astar/plugin.h"
+#include "grid_astar/smoothing.h"
 
 #include <strata/grid/cost_grid.h>
 #include <strata/grid/segment_check.h>

@@ -1,7 +1,7 @@
 // Unit tests of icp_odometry on simulated scans: the drift of biased odometry is corrected
 // against the known path; option checks; scan conversion; the Localizer glue.
-#include "options.h"
-#include "plugin.h"
+#include "icp_odometry/options.h"
+#include "icp_odometry/plugin.h"
 #include "sim_world.h"
 
 #include <strata/errors.h>

@@ -1,9 +1,9 @@
 // Integration test: icp_odometry's core on the real ACES log (CARMEN reader: 180° scans, odometry
 // and exact timestamps), scored with the relation metric of Kümmerle et al. 2009 against the
 // 1,279 manually verified relations of aces.relations.
-#include "carmen_frames.h"
-#include "icp_odometry.h"
-#include "options.h"
+#include "carmen_source/carmen_frames.h"
+#include "icp_odometry/icp_odometry.h"
+#include "icp_odometry/options.h"
 
 #include <strata/evaluation.h>
 

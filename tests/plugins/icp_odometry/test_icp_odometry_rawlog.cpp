@@ -2,8 +2,8 @@
 // mrpt-common, actions + sensory frames, 361-beam 180° SICK). It has no ground truth: the test
 // checks that every scan is matched and accepted with a high goodness, the odometry increments
 // being accumulated over the rawlog's actions as a Source would do.
-#include "icp_odometry.h"
-#include "options.h"
+#include "icp_odometry/icp_odometry.h"
+#include "icp_odometry/options.h"
 
 #include <gtest/gtest.h>
 

@@ -6,14 +6,13 @@
 /// Shared by the tests and the benchmark.
 #pragma once
 
-#include "contours.h"
+#include "layered_contours/contours.h"
+#include "sim_world/occupancy.h"
+#include "sim_world/route.h"
+#include "sim_world/world.h"
+#include "sim_world/world_parser.h"
 
 #include <mrpt/maps/COccupancyGridMap2D.h>
-
-#include <occupancy.h>
-#include <route.h>
-#include <world.h>
-#include <world_parser.h>
 
 #include <opencv2/imgproc.hpp>
 

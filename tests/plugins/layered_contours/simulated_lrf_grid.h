@@ -6,10 +6,10 @@
 
 #include "office_scene.h"
 
-#include <grid_builder.h>
-#include <lrf.h>
-#include <route.h>
-#include <scene.h>
+#include "occupancy_grid_2d/grid_builder.h"
+#include "sim_world/lrf.h"
+#include "sim_world/route.h"
+#include "sim_world/scene.h"
 
 #include <mrpt/system/datetime.h>
 

@@ -1,10 +1,10 @@
 // Unit tests of the layered contours core (eqs. 3-9, layer maps, initial segments) and of the
 // plugin glue through the harness, on small synthetic worlds with known answers.
-#include "active_contour.h"
-#include "contours.h"
-#include "initial_segments.h"
-#include "layers.h"
-#include "plugin.h"
+#include "layered_contours/active_contour.h"
+#include "layered_contours/contours.h"
+#include "layered_contours/initial_segments.h"
+#include "layered_contours/layers.h"
+#include "layered_contours/plugin.h"
 
 #include <strata/errors.h>
 #include <strata/products.h>

@@ -1,6 +1,6 @@
 // Layered contours on the simulated office against the true occupancy of each layer's height
 // band (office.world, route `acquisition`).
-#include "contours.h"
+#include "layered_contours/contours.h"
 #include "office_scene.h"
 #ifdef STRATA_LC_WITH_GRID_BUILDER
 #include "simulated_lrf_grid.h"

@@ -1,7 +1,7 @@
 // The indoor paper's pipeline through the host on the simulated office: sim_robot (LRF +
 // omnistereo) -> omnistereo_points -> voxel_map and occupancy_grid_2d -> layered_contours,
 // scored against the true occupancy of each layer's height band.
-#include "contours.h"
+#include "layered_contours/contours.h"
 #include "office_scene.h"
 
 #include <gtest/gtest.h>

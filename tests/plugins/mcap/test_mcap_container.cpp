@@ -3,11 +3,11 @@
 // attachments, metadata and unknown opcodes on the way); damaged copies (truncated anywhere, a
 // chunk that fails its CRC, a summary that fails its CRC) give every message before the damage
 // and then a DataError, or are read from their data section.
-#include "mcap_file_writer.h"
-#include "mcap_reader.h"
-#include "mcap_records.h"
+#include "mcap/mcap_file_writer.h"
+#include "mcap/mcap_reader.h"
+#include "mcap/mcap_records.h"
+#include "mcap/ros2_definitions.h"
 #include "recording_damage.h"
-#include "ros2_definitions.h"
 
 #include <strata/errors.h>
 #include <strata/rosmsg/codec.h>

@@ -1,6 +1,6 @@
 #include "office_model.h"
 
-#include "route.h"
+#include "sim_world/route.h"
 
 #include <algorithm>
 #include <cmath>

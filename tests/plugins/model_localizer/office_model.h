@@ -6,10 +6,10 @@
 /// the benchmark of model_localizer; needs strata_sim_world_core.
 #pragma once
 
-#include "model_files.h"
+#include "model_localizer/model_files.h"
 
-#include "omnistereo.h"
-#include "scene.h"
+#include "sim_world/omnistereo.h"
+#include "sim_world/scene.h"
 
 #include <mrpt/obs/CObservation3DRangeScan.h>
 #include <mrpt/poses/CPose3D.h>

@@ -2,12 +2,12 @@
 // files and their errors, distance distributions, the local map, texture matching, and the
 // plugin through the harness on a synthetic room.
 #include <strata/place_recognition.h>
-#include "geometry_matching.h"
-#include "localizer_core.h"
-#include "model_files.h"
-#include "observations.h"
-#include "plugin.h"
-#include "texture_matching.h"
+#include "model_localizer/geometry_matching.h"
+#include "model_localizer/localizer_core.h"
+#include "model_localizer/model_files.h"
+#include "model_localizer/observations.h"
+#include "model_localizer/plugin.h"
+#include "model_localizer/texture_matching.h"
 
 #include <strata/errors.h>
 #include <strata/outputs.h>

@@ -2,14 +2,14 @@
 // from the world's true walls and furniture (office_model.h) and test frames simulated in
 // process along the world's `test` route: the distance-distribution SAD at the true pose, and
 // the Table I protocol on a window of test positions.
-#include "geometry_matching.h"
-#include "localizer_core.h"
-#include "observations.h"
+#include "model_localizer/geometry_matching.h"
+#include "model_localizer/localizer_core.h"
+#include "model_localizer/observations.h"
+#include "model_localizer/plugin.h"
 #include "office_model.h"
-#include "plugin.h"
 
-#include "robot_simulator.h"
-#include "world_parser.h"
+#include "sim_world/robot_simulator.h"
+#include "sim_world/world_parser.h"
 
 #include <strata/testing.h>
 

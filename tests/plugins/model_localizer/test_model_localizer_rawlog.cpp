@@ -2,11 +2,11 @@
 // (datasets/worlds/generate_rawlogs.sh -> datasets/worlds/generated/office_test.rawlog.gz; the
 // ctest fixture `generated_rawlogs` writes it), read as the host reads it, against the office
 // model from the world's true quads: LRF + texture (no stereo matching here, to stay fast).
+#include "model_localizer/plugin.h"
 #include "office_model.h"
-#include "plugin.h"
 
-#include "rawlog_reader.h"
-#include "world_parser.h"
+#include "rawlog_source/rawlog_reader.h"
+#include "sim_world/world_parser.h"
 
 #include <strata/testing.h>
 

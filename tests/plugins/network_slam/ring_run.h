@@ -4,10 +4,10 @@
 #pragma once
 
 #include "loop_world.h"
-#include "options.h"
-#include "plugin.h"
-#include "pose_graph.h"
-#include "scan.h"
+#include "network_slam/options.h"
+#include "network_slam/plugin.h"
+#include "network_slam/pose_graph.h"
+#include "network_slam/scan.h"
 
 #include <strata/evaluation.h>
 #include <strata/testing.h>

@@ -1,13 +1,13 @@
 // Unit tests of network_slam: the matchers, the network solver and the plugin on a simulated
 // ring corridor with drifting odometry (no data files, no plugin libraries). The wide-basin loop
 // closure has its own file (test_network_slam_wide.cpp).
-#include "cicp_matcher.h"
-#include "graph_solver.h"
-#include "idc_matcher.h"
-#include "lu_milios_solver.h"
-#include "match_covariance.h"
-#include "point_alignment.h"
-#include "reference_scan.h"
+#include "network_slam/cicp_matcher.h"
+#include "network_slam/graph_solver.h"
+#include "network_slam/idc_matcher.h"
+#include "network_slam/lu_milios_solver.h"
+#include "network_slam/match_covariance.h"
+#include "network_slam/point_alignment.h"
+#include "network_slam/reference_scan.h"
 #include "ring_run.h"
 
 #include <strata/errors.h>

@@ -9,8 +9,8 @@
 // second one) closes them: 0.0425 m in all, the 90 revisit relations 0.15 m; with ridge closures
 // (peaks ambiguous only along a corridor, used across it) 0.0355 m, the revisits 0.051 m. The
 // assertions hold what is reached (a little above it) so that a regression fails.
-#include "carmen_frames.h"
-#include "plugin.h"
+#include "carmen_source/carmen_frames.h"
+#include "network_slam/plugin.h"
 
 #include <strata/evaluation.h>
 #include <strata/testing.h>

@@ -2,10 +2,10 @@
 // prediction is metres and degrees off, outside the basin of IDC; corridors whose repeating doors
 // make false peaks), the ridges of the poses it cannot resolve (a corridor seen without
 // features along it), and the plugin closing loops with both on the simulated ring.
-#include "correlative_matcher.h"
-#include "graph_solver.h"
-#include "reference_scan.h"
-#include "ridge.h"
+#include "network_slam/correlative_matcher.h"
+#include "network_slam/graph_solver.h"
+#include "network_slam/reference_scan.h"
+#include "network_slam/ridge.h"
 #include "ring_run.h"
 
 #include <strata/errors.h>

@@ -1,7 +1,7 @@
 // Tests of the occupancy_grid_2d core (GridBuilder, writers) and its plugin glue, against
 // analytically known rooms and scans simulated on known grids.
-#include "grid_builder.h"
-#include "plugin.h"
+#include "occupancy_grid_2d/grid_builder.h"
+#include "occupancy_grid_2d/plugin.h"
 
 #include <strata/errors.h>
 #include <strata/frame.h>

@@ -1,7 +1,7 @@
 // occupancy_grid_2d on real laser data: the 72 SICK scans and SLAM poses of MRPT's
 // localization_demo.simplemap.gz (Debian mrpt-common), run through the plugin, compared with the
 // grid MRPT's own insertion builds from the same simplemap.
-#include "plugin.h"
+#include "occupancy_grid_2d/plugin.h"
 
 #include <strata/outputs.h>
 #include <strata/products.h>

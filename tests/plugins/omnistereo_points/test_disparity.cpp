@@ -2,7 +2,7 @@
 // fraction of a row, on both sides of a depth step, across the azimuth seam; no matches on a
 // wall without texture or between uncorrelated images; nothing matched where the lower camera
 // cannot see; parameter checks.
-#include "disparity.h"
+#include "omnistereo_points/disparity.h"
 #include "synthetic_pair.h"
 
 #include <gtest/gtest.h>

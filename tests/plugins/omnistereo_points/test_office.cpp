@@ -3,15 +3,15 @@
 // Figures: fraction of pixels matched, median / 90th-percentile range error, calibration of the
 // range uncertainty (true range within 3 sigma), no-match pixels never become points; and the
 // plugin through the harness on a simulated pair (the output contract of README.md).
-#include "disparity.h"
-#include "plugin.h"
-#include "range_scan_output.h"
-#include "triangulation.h"
+#include "omnistereo_points/disparity.h"
+#include "omnistereo_points/plugin.h"
+#include "omnistereo_points/range_scan_output.h"
+#include "omnistereo_points/triangulation.h"
 
-#include "image_input.h"
-#include "omnistereo.h"
-#include "route.h"
-#include "world_parser.h"
+#include "omnistereo_points/image_input.h"
+#include "sim_world/omnistereo.h"
+#include "sim_world/route.h"
+#include "sim_world/world_parser.h"
 
 #include <strata/camera_models.h>
 #include <strata/testing.h>

@@ -1,8 +1,8 @@
 // The output observation's contract (README.md): the range image organised like the upper
 // panorama, ranges in rangeUnits, 0 without a point, the sigma layers, the point list with its
 // pixels, the camera encoded as a cylindrical range image, stdError the median range sigma.
-#include "range_scan_output.h"
-#include "triangulation.h"
+#include "omnistereo_points/range_scan_output.h"
+#include "omnistereo_points/triangulation.h"
 
 #include <strata/camera_models.h>
 #include <strata/mrpt_compat.h>

@@ -1,7 +1,7 @@
 // omnistereo_points through the `strata` command: sim_omnistereo on the office ->
 // omnistereo_points (the plugin library loaded by the host), figures in run.json, the disparity
 // pictures written in save(); a bad parameter is a config error (exit 2) naming the key.
-#include "range_scan_output.h"
+#include "omnistereo_points/range_scan_output.h"
 
 #include <strata/camera_models.h>
 #include <strata/mrpt_compat.h>

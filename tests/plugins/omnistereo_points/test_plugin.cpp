@@ -1,8 +1,8 @@
 // The plugin through the test harness on analytic pairs: one CObservation3DRangeScan added per
 // stereo pair with the pair's timestamp and the upper camera's pose, ranges near the truth,
 // errors naming the frame, pictures in save(), figures in report(), config errors.
-#include "plugin.h"
-#include "range_scan_output.h"
+#include "omnistereo_points/plugin.h"
+#include "omnistereo_points/range_scan_output.h"
 #include "synthetic_pair.h"
 
 #include <strata/camera_models.h>

@@ -1,6 +1,6 @@
 // Triangulation with the cylindrical camera model and the first-order uncertainty (U1-U3 of
 // triangulation.h) against numerical derivatives of the rig's geometry.
-#include "triangulation.h"
+#include "omnistereo_points/triangulation.h"
 
 #include <gtest/gtest.h>
 

@@ -1,14 +1,14 @@
 // Tests of the ompl_planner core (grid validity, motion cost, reachability, every OMPL planner
 // on synthetic grids, statuses, determinism, RRT* against grid_astar's A*) and its plugin glue.
-#include "grid_space.h"
-#include "plugin.h"
-#include "sampling_planner.h"
+#include "ompl_planner/grid_space.h"
+#include "ompl_planner/plugin.h"
+#include "ompl_planner/sampling_planner.h"
 
 #include <strata/grid/cost_grid.h>
 #include <strata/grid/segment_check.h>
-#include "astar.h"
-#include "grid_planner.h"
-#include "smoothing.h"
+#include "grid_astar/astar.h"
+#include "grid_astar/grid_planner.h"
+#include "grid_astar/smoothing.h"
 
 #include <strata/errors.h>
 #include <strata/products.h>

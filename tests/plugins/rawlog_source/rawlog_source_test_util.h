@@ -3,7 +3,7 @@
 #pragma once
 
 #include "rawlog_fixtures.h"
-#include "rawlog_reader.h"
+#include "rawlog_source/rawlog_reader.h"
 
 #include <strata/errors.h>
 #include <strata/testing.h>

@@ -1,4 +1,4 @@
-#include "rawlog_source_plugin.h"
+#include "rawlog_source/rawlog_source_plugin.h"
 #include "rawlog_source_test_util.h"
 
 #include <mrpt/maps/CSimplePointsMap.h>

@@ -1,5 +1,5 @@
 // Tests on the SENA rawlog of Debian's mrpt-common (always installed by the project setup).
-#include "rawlog_source_plugin.h"
+#include "rawlog_source/rawlog_source_plugin.h"
 #include "rawlog_source_test_util.h"
 
 #include <strata/registry.h>

@@ -1,11 +1,11 @@
 // rawlog_writer: round trips through rawlog_source, errors, and MRPT's rawlog-edit reading the
 // result.
-#include "carmen_frames.h"
+#include "carmen_source/carmen_frames.h"
 #include "carmen_test_util.h"
-#include "rawlog_file_writer.h"
 #include "rawlog_fixtures.h"
-#include "rawlog_reader.h"
-#include "rawlog_writer_plugin.h"
+#include "rawlog_source/rawlog_reader.h"
+#include "rawlog_writer/rawlog_file_writer.h"
+#include "rawlog_writer/rawlog_writer_plugin.h"
 
 #include <strata/errors.h>
 #include <strata/testing.h>

@@ -2,10 +2,10 @@
 // in all three chunk compressions read back message for message, and the messages decode like
 // roscpp's own deserializer decodes them; damaged copies (truncated anywhere, a flipped byte in
 // a compressed chunk, no index) give every message before the damage and then a DataError.
-#include "bag_reader.h"
-#include "bag_writer.h"
 #include "recording_damage.h"
-#include "ros1_types.h"
+#include "ros1/bag_reader.h"
+#include "ros1/bag_writer.h"
+#include "ros1/ros1_types.h"
 
 #include <strata/errors.h>
 #include <strata/rosmsg/codec.h>

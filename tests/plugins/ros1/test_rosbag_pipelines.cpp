@@ -3,7 +3,7 @@
 // trajectory from the rawlog and from its bag; broken bags stop with exit 3 after the frames
 // before the damage, which stay in the outputs; the real two-laser bag reads as it should.
 #include "recording_round_trip.h"
-#include "rosbag_source.h"
+#include "ros1/rosbag_source.h"
 
 #include <filesystem>
 

@@ -1,6 +1,6 @@
 // Frame conversion from 3DTK's left-handed y-up frame to MRPT's, on analytic cases and against an
 // independent transcription of 3DTK's EulerToMatrix4 / transform3 (column-major 4x4).
-#include "frame_conversion.h"
+#include "scan_import/frame_conversion.h"
 
 #include <gtest/gtest.h>
 

@@ -1,11 +1,11 @@
 // Range-image organisation: profile detection on synthetic yawing (the urban paper's) and
 // pitching (3DTK's sample scans) 2D-laser scanners in an analytic room, the angular-grid
 // fallback and the MRPT observations built from them.
-#include "angular_grid.h"
-#include "observations.h"
-#include "organise.h"
-#include "profile_detection.h"
-#include "return_filter.h"
+#include "scan_import/angular_grid.h"
+#include "scan_import/observations.h"
+#include "scan_import/organise.h"
+#include "scan_import/profile_detection.h"
+#include "scan_import/return_filter.h"
 
 #include <strata/errors.h>
 

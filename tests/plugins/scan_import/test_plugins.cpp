@@ -2,8 +2,8 @@
 // does): frames, observations, odometry from uos poses, OctoMap NODE poses, config and data errors.
 #include "scan_import_test_util.h"
 
-#include "frame_conversion.h"
-#include "plugin.h"
+#include "scan_import/frame_conversion.h"
+#include "scan_import/plugin.h"
 
 #include <strata/errors.h>
 #include <strata/testing.h>

@@ -5,10 +5,10 @@
 // tests/fuzz/regressions/.
 #include "scan_import_test_util.h"
 
-#include "pcd_format.h"
-#include "ply_format.h"
-#include "uos_format.h"
-#include "xyz_format.h"
+#include "scan_import/pcd_format.h"
+#include "scan_import/ply_format.h"
+#include "scan_import/uos_format.h"
+#include "scan_import/xyz_format.h"
 
 #include <strata/errors.h>
 

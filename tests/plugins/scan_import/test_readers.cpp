@@ -2,14 +2,14 @@
 // binary_compressed), PLY (ascii, binary both endians), compressed input, malformed input.
 #include "scan_import_test_util.h"
 
-#include "cloud_files.h"
-#include "input_stream.h"
-#include "lzf.h"
-#include "pcd_format.h"
-#include "ply_format.h"
-#include "return_filter.h"
-#include "uos_format.h"
-#include "xyz_format.h"
+#include "scan_import/cloud_files.h"
+#include "scan_import/input_stream.h"
+#include "scan_import/lzf.h"
+#include "scan_import/pcd_format.h"
+#include "scan_import/ply_format.h"
+#include "scan_import/return_filter.h"
+#include "scan_import/uos_format.h"
+#include "scan_import/xyz_format.h"
 
 #include <strata/errors.h>
 

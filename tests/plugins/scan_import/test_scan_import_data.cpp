@@ -1,10 +1,10 @@
 // The real scans of ../shared/datasets: 3DTK's two uos sample scans and OctoMap's scan.dat.bz2.
 // Skipped with a message when the folder is absent. Writes the preview PNGs (top view and range
 // image of each scan) into <build>/scan_import_previews for a person to look at.
-#include "cloud_sequence.h"
-#include "plugin.h"
-#include "preview.h"
-#include "uos_sequence.h"
+#include "scan_import/cloud_sequence.h"
+#include "scan_import/plugin.h"
+#include "scan_import/preview.h"
+#include "scan_import/uos_sequence.h"
 
 #include <strata/testing.h>
 #include <strata_test_support.h>

@@ -3,9 +3,9 @@
 // origin and 4 cm off the axis, the axis 0.2 m behind the origin, interlaced beams, no-returns
 // left out of the file, and a robot that drives (and turns) during the scan, the points
 // motion-compensated into the frame of the robot halfway through it.
-#include "profile_detection.h"
-#include "return_filter.h"
-#include "scanner_model.h"
+#include "scan_import/profile_detection.h"
+#include "scan_import/return_filter.h"
+#include "scan_import/scanner_model.h"
 
 #include <gtest/gtest.h>
 

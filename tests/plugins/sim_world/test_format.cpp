@@ -1,7 +1,7 @@
 // The world format: a valid file parses into the expected primitives, routes and materials;
 // every kind of mistake is a WorldFormatError naming the line and the field.
-#include "route.h"
-#include "world_parser.h"
+#include "sim_world/route.h"
+#include "sim_world/world_parser.h"
 
 #include <gtest/gtest.h>
 

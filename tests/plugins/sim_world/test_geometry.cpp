@@ -1,11 +1,11 @@
 // Ray-primitive intersections against analytic answers, the BVH against brute force, signed
 // distances, box overlaps and the true occupancy of a box against its analytic volume.
-#include "bvh.h"
-#include "occupancy.h"
-#include "primitives.h"
-#include "random.h"
-#include "scene.h"
-#include "world_builders.h"
+#include "sim_world/bvh.h"
+#include "sim_world/occupancy.h"
+#include "sim_world/primitives.h"
+#include "sim_world/random.h"
+#include "sim_world/scene.h"
+#include "sim_world/world_builders.h"
 
 #include <gtest/gtest.h>
 

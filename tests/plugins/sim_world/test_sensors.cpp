@@ -2,16 +2,16 @@
 // over a plane and a wall, the panoramic camera's projections (round trip within 0.5 px) and
 // the rendered stereo pair's geometry, labels consistent with the geometry, determinism for a
 // seed, the odometry error model, and the ray label side file.
-#include "lrf.h"
-#include "odometry.h"
-#include "omnistereo.h"
-#include "panoramic_camera.h"
-#include "pose_utils.h"
-#include "random.h"
-#include "ray_labels.h"
-#include "robot_simulator.h"
-#include "rotating_laser.h"
-#include "world_parser.h"
+#include "sim_world/lrf.h"
+#include "sim_world/odometry.h"
+#include "sim_world/omnistereo.h"
+#include "sim_world/panoramic_camera.h"
+#include "sim_world/pose_utils.h"
+#include "sim_world/random.h"
+#include "sim_world/ray_labels.h"
+#include "sim_world/robot_simulator.h"
+#include "sim_world/rotating_laser.h"
+#include "sim_world/world_parser.h"
 
 #include <strata/errors.h>
 #include <strata/testing.h>

@@ -1,9 +1,9 @@
 // The rendered panoramas have enough texture for real stereo matching: OpenCV's SGBM on the
 // transposed pair of the office (the indoor paper's 720 x 100 panoramas, 80-pixel disparity
 // range) recovers the true disparity within one pixel on most pixels away from depth edges.
-#include "omnistereo.h"
-#include "route.h"
-#include "world_parser.h"
+#include "sim_world/omnistereo.h"
+#include "sim_world/route.h"
+#include "sim_world/world_parser.h"
 
 #include <opencv2/calib3d.hpp>
 #include <opencv2/core.hpp>

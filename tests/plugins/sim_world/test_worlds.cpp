@@ -1,12 +1,12 @@
 // The shipped worlds (office.world, campus.world) against what the issue asks of them, the
 // source plugins through the test harness (frames, side files, errors, determinism), and
 // identical rawlog bytes for a seed through the host and the rawlog_writer plugin.
-#include "occupancy.h"
-#include "plugin.h"
-#include "ray_labels.h"
-#include "rotating_laser.h"
-#include "route.h"
-#include "world_parser.h"
+#include "sim_world/occupancy.h"
+#include "sim_world/plugin.h"
+#include "sim_world/ray_labels.h"
+#include "sim_world/rotating_laser.h"
+#include "sim_world/route.h"
+#include "sim_world/world_parser.h"
 
 #include "strata_test_support.h"
 

@@ -3,13 +3,13 @@
 /// simulator renders on the acquisition route, and the world's own colour at any texel.
 #pragma once
 
-#include "extraction.h"
-#include "model.h"
+#include "textured_model/extraction.h"
+#include "textured_model/model.h"
 
-#include "../sim_world/omnistereo.h"
-#include "../sim_world/route.h"
-#include "../sim_world/scene.h"
-#include "../sim_world/world_parser.h"
+#include "sim_world/omnistereo.h"
+#include "sim_world/route.h"
+#include "sim_world/scene.h"
+#include "sim_world/world_parser.h"
 
 #include <mrpt/math/TPolygon3D.h>
 

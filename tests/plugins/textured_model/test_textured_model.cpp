@@ -1,10 +1,10 @@
 // textured_model: the core on synthetic scenes (no data files) and the plugin through the
 // harness: polygon checks, mapped areas against an independent renderer, the selection of the
 // largest mapped area, the model files' round trip and the errors on bad inputs.
-#include "extraction.h"
-#include "model.h"
-#include "plugin.h"
-#include "render.h"
+#include "textured_model/extraction.h"
+#include "textured_model/model.h"
+#include "textured_model/plugin.h"
+#include "textured_model/render.h"
 
 #include <strata/camera_models.h>
 #include <strata/errors.h>

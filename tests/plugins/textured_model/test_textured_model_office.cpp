@@ -4,9 +4,9 @@
 // texture functions at the texel's true surface point), and the model's render with the
 // simulator's view from the same pose (Figs. 9-10).
 #include "office_fixture.h"
-#include "render.h"
+#include "textured_model/render.h"
 
-#include "../sim_world/render.h"
+#include "sim_world/render.h"
 
 #include <gtest/gtest.h>
 

@@ -2,7 +2,7 @@
 
 #include <strata/camera_models.h>
 
-#include "scan_adapter.h"
+#include "virtual_scans/scan_adapter.h"
 
 #include <algorithm>
 #include <cmath>

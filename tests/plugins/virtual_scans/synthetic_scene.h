@@ -4,7 +4,7 @@
 // carries the class of the primitive so tests can score against ground truth.
 #pragma once
 
-#include "range_image.h"
+#include "virtual_scans/range_image.h"
 
 #include <mrpt/obs/CObservation3DRangeScan.h>
 

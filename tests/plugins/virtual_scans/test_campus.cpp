@@ -5,14 +5,14 @@
 //   ground and (see below) next to none on vegetation;
 // - obstacle scan: >= 98 % of the ground-truth obstacle returns lower than the robot found, none
 //   from the canopies or the cross bar above the robot.
-#include "perception.h"
-#include "scan_adapter.h"
+#include "virtual_scans/perception.h"
+#include "virtual_scans/scan_adapter.h"
 
-#include "classes.h"
-#include "rotating_laser.h"
-#include "route.h"
-#include "scene.h"
-#include "world_parser.h"
+#include "sim_world/classes.h"
+#include "sim_world/rotating_laser.h"
+#include "sim_world/route.h"
+#include "sim_world/scene.h"
+#include "sim_world/world_parser.h"
 
 #include <gtest/gtest.h>
 

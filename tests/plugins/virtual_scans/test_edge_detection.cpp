@@ -1,7 +1,7 @@
 // Eq. (1) of the urban paper: the gradient continuity test, and vertical/horizontal edges on
 // ray-cast range images with analytic answers.
-#include "edge_detection.h"
 #include "synthetic_scene.h"
+#include "virtual_scans/edge_detection.h"
 
 #include <gtest/gtest.h>
 

@@ -3,13 +3,13 @@
 // even azimuths. Regression: scan 002 once stopped the run with "the scan's aperture
 // (6.283712 rad) is not within [0, 2 pi]" (the column azimuths fitted as an even grid of more
 // than a turn).
-#include "perception.h"
-#include "scan_adapter.h"
-#include "scan_output.h"
-#include "surface_check.h"
+#include "virtual_scans/perception.h"
+#include "virtual_scans/scan_adapter.h"
+#include "virtual_scans/scan_output.h"
+#include "virtual_scans/surface_check.h"
 
-#include "observations.h"
-#include "uos_sequence.h"
+#include "scan_import/observations.h"
+#include "scan_import/uos_sequence.h"
 
 #include <strata_test_support.h>
 

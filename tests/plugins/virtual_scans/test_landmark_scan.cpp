@@ -1,8 +1,8 @@
 // The virtual landmark scan (urban paper, Sec. II.D): flat object points only, foot points,
 // the most distant object per vertical raw scan, and the final filter.
-#include "landmark_filter.h"
-#include "perception.h"
 #include "synthetic_scene.h"
+#include "virtual_scans/landmark_filter.h"
+#include "virtual_scans/perception.h"
 
 #include <gtest/gtest.h>
 

@@ -1,6 +1,6 @@
 // Eq. (2) of the urban paper: object and ground points.
-#include "object_classification.h"
 #include "synthetic_scene.h"
+#include "virtual_scans/object_classification.h"
 
 #include <gtest/gtest.h>
 

@@ -1,8 +1,8 @@
 // The virtual obstacle scan (urban paper, Sec. II.E): the nearest object point lower than the
 // robot over a linearly approximated ground.
-#include "obstacle_scan.h"
-#include "perception.h"
 #include "synthetic_scene.h"
+#include "virtual_scans/obstacle_scan.h"
+#include "virtual_scans/perception.h"
 
 #include <gtest/gtest.h>
 

@@ -1,7 +1,7 @@
 // The virtual_scans plugin through the test harness: frames in, two labelled 2D scans out,
 // errors naming the frame, pictures in save(), figures in report().
-#include "plugin.h"
 #include "synthetic_scene.h"
+#include "virtual_scans/plugin.h"
 
 #include <strata/errors.h>
 #include <strata/testing.h>

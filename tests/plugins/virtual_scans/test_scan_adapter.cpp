@@ -1,7 +1,7 @@
 // From MRPT observations to the paper's range image layout, and back to 2D scans.
-#include "scan_adapter.h"
-#include "scan_output.h"
 #include "synthetic_scene.h"
+#include "virtual_scans/scan_adapter.h"
+#include "virtual_scans/scan_output.h"
 
 #include <mrpt/maps/CSimplePointsMap.h>
 

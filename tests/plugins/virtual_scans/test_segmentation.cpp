@@ -1,7 +1,7 @@
 // Flood fill, the dilation step and rough-surface points (urban paper, Sec. II.B).
-#include "edge_detection.h"
-#include "segmentation.h"
 #include "synthetic_scene.h"
+#include "virtual_scans/edge_detection.h"
+#include "virtual_scans/segmentation.h"
 
 #include <gtest/gtest.h>
 

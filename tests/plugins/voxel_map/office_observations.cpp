@@ -1,9 +1,9 @@
 #include "office_observations.h"
 
-#include "lrf.h"
-#include "omnistereo.h"
-#include "route.h"
-#include "world_parser.h"
+#include "sim_world/lrf.h"
+#include "sim_world/omnistereo.h"
+#include "sim_world/route.h"
+#include "sim_world/world_parser.h"
 
 #include <algorithm>
 #include <cmath>

@@ -5,7 +5,7 @@
 /// simulated LRF scan. Ground truth (true ranges) is kept for scoring.
 #pragma once
 
-#include "scene.h"
+#include "sim_world/scene.h"
 
 #include <strata/camera_models.h>
 

@@ -11,9 +11,9 @@
 // occupied voxels holding it: a point on a voxel face lies on two), the fraction found as
 // obstacle voxels.
 #include "office_observations.h"
-#include "voxel_mapper.h"
+#include "voxel_map/voxel_mapper.h"
 
-#include "occupancy.h"
+#include "sim_world/occupancy.h"
 
 #include <gtest/gtest.h>
 

@@ -2,12 +2,12 @@
 // voxel attributes of Fig. 3 on single rays, the ray traversal against OctoMap's own
 // computeRayKeys, the two backends against each other, the observation readers (including
 // bad input) and the plugin through the harness.
-#include "bayes.h"
-#include "labeling.h"
-#include "map_io.h"
-#include "observations.h"
-#include "plugin.h"
-#include "voxel_mapper.h"
+#include "voxel_map/bayes.h"
+#include "voxel_map/labeling.h"
+#include "voxel_map/map_io.h"
+#include "voxel_map/observations.h"
+#include "voxel_map/plugin.h"
+#include "voxel_map/voxel_mapper.h"
 
 #include <strata/camera_models.h>
 #include <strata/errors.h>
