@@ -1,13 +1,17 @@
 // Synthetic cell classifications for the tests of strata::grid and of the planners on it
-// (grid_astar, ompl_planner): empty grids, rectangles, random obstacle maps, and a dense
-// point-sampling check of a polyline that is independent of grid::segmentFree().
+// (grid_astar, ompl_planner): empty grids, rectangles, random obstacle maps, the plugin tests'
+// room as an MRPT occupancy grid, and a dense point-sampling check of a polyline that is
+// independent of grid::segmentFree().
 #pragma once
 
 #include <strata/grid/cost_grid.h>
 #include <strata/grid/segment_check.h>
 
+#include <mrpt/maps/COccupancyGridMap2D.h>
+
 #include <algorithm>
 #include <cmath>
+#include <memory>
 #include <random>
 #include <vector>
 
@@ -20,6 +24,27 @@ inline std::vector<CellClass> emptyClasses(int w, int h) {
 inline void setRect(std::vector<CellClass>& c, int w, int x0, int y0, int x1, int y1, CellClass v) {
   for (int y = y0; y <= y1; ++y)
     for (int x = x0; x <= x1; ++x) c[x + y * w] = v;
+}
+
+/// The planners' plugin-test room as an MRPT occupancy grid: 10 m x 8 m at 0.1 m, free inside
+/// (p(occupied) 0.05), walls round it and a dividing wall at x in [5.0, 5.1) with a door at y in
+/// [5.1, 6.2]; with `unknownPatch`, the cells of [7, 9) x [1, 2) m unknown (0.5).
+inline std::shared_ptr<mrpt::maps::COccupancyGridMap2D> roomOccupancyMap(bool unknownPatch) {
+  auto m = std::make_shared<mrpt::maps::COccupancyGridMap2D>(0, 10, 0, 8, 0.1f);
+  m->fill(0.95f);  // MRPT cells hold p(free)
+  for (unsigned x = 0; x < m->getSizeX(); ++x) {
+    m->setCell(x, 0, 0.02f);
+    m->setCell(x, m->getSizeY() - 1, 0.02f);
+  }
+  for (unsigned y = 0; y < m->getSizeY(); ++y) {
+    m->setCell(0, y, 0.02f);
+    m->setCell(m->getSizeX() - 1, y, 0.02f);
+    if (y < 50 || y > 62) m->setCell(50, y, 0.02f);
+  }
+  if (unknownPatch)
+    for (unsigned x = 70; x < 90; ++x)
+      for (unsigned y = 10; y < 20; ++y) m->setCell(x, y, 0.5f);
+  return m;
 }
 
 inline CostParams noInflation() {

@@ -3,6 +3,8 @@
 // refused.
 #include "grid_astar/plugin.h"
 
+#include "grid_test_maps.h"
+
 #include <strata/errors.h>
 #include <strata/grid/cost_grid.h>
 #include <strata/products.h>
@@ -22,24 +24,6 @@ using Values = std::map<std::string, std::string>;
 
 namespace {
 
-// 10 m x 8 m at 0.1 m: free inside, walls round it, a dividing wall with a door, an unknown patch.
-std::shared_ptr<mrpt::maps::COccupancyGridMap2D> room() {
-  auto m = std::make_shared<mrpt::maps::COccupancyGridMap2D>(0, 10, 0, 8, 0.1f);
-  m->fill(0.95f);
-  for (unsigned x = 0; x < m->getSizeX(); ++x) {
-    m->setCell(x, 0, 0.02f);
-    m->setCell(x, m->getSizeY() - 1, 0.02f);
-  }
-  for (unsigned y = 0; y < m->getSizeY(); ++y) {
-    m->setCell(0, y, 0.02f);
-    m->setCell(m->getSizeX() - 1, y, 0.02f);
-    if (y < 50 || y > 62) m->setCell(50, y, 0.02f);
-  }
-  for (unsigned x = 70; x < 90; ++x)
-    for (unsigned y = 10; y < 20; ++y) m->setCell(x, y, 0.5f);
-  return m;
-}
-
 Values request(const std::string& map) {
   return {{"map", map}, {"start", "1.5 1.5 0"}, {"goal", "8.5 3 0"}};
 }
@@ -48,7 +32,7 @@ Values request(const std::string& map) {
 
 TEST(GridAStarOnCostGrid, SamePlanAsOnTheOccupancyGridWithoutInflatingAgain) {
   strata::Products products;
-  const auto occupancy = room();
+  const auto occupancy = strata::grid::testing::roomOccupancyMap(true);
   strata::grid::CostParams cost;
   cost.robotRadius = 0.45;
   cost.avoidWidth = 0.5;

@@ -364,23 +364,7 @@ TEST(Smoothing, CatmullRomInterpolatesBasePoints) {
 
 namespace {
 
-std::shared_ptr<mrpt::maps::COccupancyGridMap2D> roomMap() {
-  // 10 m x 8 m at 0.1 m: known free inside, walls round it, a wall with a door in the middle.
-  auto m = std::make_shared<mrpt::maps::COccupancyGridMap2D>(0, 10, 0, 8, 0.1f);
-  m->fill(0.95f);  // p(occupied) 0.05
-  for (unsigned x = 0; x < m->getSizeX(); ++x) {
-    m->setCell(x, 0, 0.02f);
-    m->setCell(x, m->getSizeY() - 1, 0.02f);
-  }
-  for (unsigned y = 0; y < m->getSizeY(); ++y) {
-    m->setCell(0, y, 0.02f);
-    m->setCell(m->getSizeX() - 1, y, 0.02f);
-    if (y < 50 || y > 62) m->setCell(50, y, 0.02f);  // door at y in [5.1, 6.2]
-  }
-  for (unsigned x = 70; x < 90; ++x)
-    for (unsigned y = 10; y < 20; ++y) m->setCell(x, y, 0.5f);  // an unknown patch
-  return m;
-}
+std::shared_ptr<mrpt::maps::COccupancyGridMap2D> roomMap() { return roomOccupancyMap(true); }
 
 std::map<std::string, std::string> baseParams() {
   return {{"map", "grid.grid"}, {"start", "1.5 1.5 0"}, {"goal", "8.5 1.5 90"}};

@@ -1,16 +1,17 @@
 // Tests of the ompl_planner core (grid validity, motion cost, reachability, every OMPL planner
 // on synthetic grids, statuses, determinism, RRT* against grid_astar's A*) and its plugin glue.
+#include "grid_astar/astar.h"
+#include "grid_astar/grid_planner.h"
+#include "grid_astar/smoothing.h"
 #include "ompl_planner/grid_space.h"
 #include "ompl_planner/plugin.h"
 #include "ompl_planner/sampling_planner.h"
 
-#include <strata/grid/cost_grid.h>
-#include <strata/grid/segment_check.h>
-#include "grid_astar/astar.h"
-#include "grid_astar/grid_planner.h"
-#include "grid_astar/smoothing.h"
+#include "grid_test_maps.h"
 
 #include <strata/errors.h>
+#include <strata/grid/cost_grid.h>
+#include <strata/grid/segment_check.h>
 #include <strata/products.h>
 #include <strata/testing.h>
 
@@ -363,19 +364,7 @@ TEST(OmplPlan, CostObjectiveKeepsOutOfTheAvoidZone) {
 namespace {
 
 std::shared_ptr<mrpt::maps::COccupancyGridMap2D> roomMap() {
-  // 10 m x 8 m at 0.1 m: free inside, walls round it, a wall with a door in the middle.
-  auto m = std::make_shared<mrpt::maps::COccupancyGridMap2D>(0, 10, 0, 8, 0.1f);
-  m->fill(0.95f);
-  for (unsigned x = 0; x < m->getSizeX(); ++x) {
-    m->setCell(x, 0, 0.02f);
-    m->setCell(x, m->getSizeY() - 1, 0.02f);
-  }
-  for (unsigned y = 0; y < m->getSizeY(); ++y) {
-    m->setCell(0, y, 0.02f);
-    m->setCell(m->getSizeX() - 1, y, 0.02f);
-    if (y < 50 || y > 62) m->setCell(50, y, 0.02f);  // door at y in [5.1, 6.2]
-  }
-  return m;
+  return strata::grid::testing::roomOccupancyMap(false);
 }
 
 std::map<std::string, std::string> baseParams() {
