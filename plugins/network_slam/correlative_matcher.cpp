@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <optional>
 #include <stdexcept>
 
 namespace strata::network_slam {
@@ -149,48 +150,70 @@ void sampleScan(const Scan2D& scan, const CPose2D& pose, double step,
   }
 }
 
-CorrelativeResult CorrelativeMatcher::match(const std::vector<Eigen::Vector2d>& reference,
-                                            const Scan2D& scan, const CPose2D& guess) const {
-  const CorrelativeOptions& o = options_;
-  CorrelativeResult result;
+namespace {
 
-  // The new scan's points used: near enough, thinned to pointSpacing.
+/// The new scan's points used: near enough, thinned to pointSpacing.
+std::vector<Eigen::Vector2d> thinnedPoints(const Scan2D& scan, const CorrelativeOptions& o) {
   std::vector<Eigen::Vector2d> pts;
-
   for (const auto& p : scan.points) {
     const double r = p.norm();
     if (r > o.maxRange) continue;
     if (!pts.empty() && (p - pts.back()).norm() < o.pointSpacing) continue;
     pts.push_back(p);
   }
-  result.points = pts.size();
-  if (pts.size() < 3 || reference.empty()) return result;
+  return pts;
+}
 
-  // The new points turned by every heading tried and moved to the guess.
-  const int A = static_cast<int>(std::floor(o.searchAngle / o.angleStep + 1e-9));
-  const std::size_t n = pts.size();
-  std::vector<double> moved(static_cast<std::size_t>(2 * A + 1) * n * 2);
-  double mx0 = 1e300, mx1 = -1e300, my0 = 1e300, my1 = -1e300;
+/// The new points turned by every heading tried (-A..A steps) and moved to the guess, with
+/// their extent.
+struct TurnedPoints {
+  int A = 0;
+  std::size_t n = 0;
+  std::vector<double> moved;  ///< (x, y) of point i at heading a: [((a + A) * n + i) * 2]
+  double x0 = 1e300, x1 = -1e300, y0 = 1e300, y1 = -1e300;
+};
+
+TurnedPoints turnedPoints(const std::vector<Eigen::Vector2d>& pts, const CPose2D& guess,
+                          const CorrelativeOptions& o) {
+  TurnedPoints t;
+  t.A = static_cast<int>(std::floor(o.searchAngle / o.angleStep + 1e-9));
+  t.n = pts.size();
+  const int A = t.A;
+  const std::size_t n = t.n;
+  t.moved.resize(static_cast<std::size_t>(2 * A + 1) * n * 2);
   for (int a = -A; a <= A; ++a) {
     const double th = guess.phi() + a * o.angleStep;
     const double c = std::cos(th), s = std::sin(th);
-    double* out = &moved[static_cast<std::size_t>(a + A) * n * 2];
+    double* out = &t.moved[static_cast<std::size_t>(a + A) * n * 2];
     for (std::size_t i = 0; i < n; ++i) {
       out[2 * i] = guess.x() + c * pts[i].x() - s * pts[i].y();
       out[2 * i + 1] = guess.y() + s * pts[i].x() + c * pts[i].y();
-      mx0 = std::min(mx0, out[2 * i]);
-      mx1 = std::max(mx1, out[2 * i]);
-      my0 = std::min(my0, out[2 * i + 1]);
-      my1 = std::max(my1, out[2 * i + 1]);
+      t.x0 = std::min(t.x0, out[2 * i]);
+      t.x1 = std::max(t.x1, out[2 * i]);
+      t.y0 = std::min(t.y0, out[2 * i + 1]);
+      t.y1 = std::max(t.y1, out[2 * i + 1]);
     }
   }
+  return t;
+}
 
-  // The grid: where a moved point can fall, clipped to where the field is non-zero.
+/// The likelihood field where a moved point can fall (clipped to where it is non-zero), its
+/// coarse max-pooled copy, and the moved points' cells: translations -W..W cells, in K x K
+/// blocks of D x D.
+struct SearchGrid {
+  Grid field, coarse;
+  double x0 = 0, y0 = 0;
+  int W = 0, D = 1, K = 0;
+  std::vector<int> cells;  ///< as TurnedPoints::moved, in cells of the field
+};
+
+std::optional<SearchGrid> searchGrid(const std::vector<Eigen::Vector2d>& reference,
+                                     const TurnedPoints& t, const CorrelativeOptions& o) {
   const double res = o.resolution;
   const double kernel = 3.0 * o.sigma;
   const double reach = o.searchXY + o.coarseStep + res;
-  double x0 = mx0 - reach, x1 = mx1 + reach;
-  double y0 = my0 - reach, y1 = my1 + reach;
+  double x0 = t.x0 - reach, x1 = t.x1 + reach;
+  double y0 = t.y0 - reach, y1 = t.y1 + reach;
   double rx0 = 1e300, rx1 = -1e300, ry0 = 1e300, ry1 = -1e300;
   for (const auto& q : reference) {
     rx0 = std::min(rx0, q.x());
@@ -202,39 +225,43 @@ CorrelativeResult CorrelativeMatcher::match(const std::vector<Eigen::Vector2d>& 
   x1 = std::min(x1, rx1 + kernel);
   y0 = std::max(y0, ry0 - kernel);
   y1 = std::min(y1, ry1 + kernel);
-  if (!(x1 > x0) || !(y1 > y0)) return result;
-  const Grid field =
-      likelihoodField(reference, x0, y0, static_cast<int>(std::ceil((x1 - x0) / res)) + 1,
-                      static_cast<int>(std::ceil((y1 - y0) / res)) + 1, res, o.sigma);
-
-  // Translation offsets (cells) -W..W, in blocks of D x D, each bounded by the coarse field.
-  const int W = static_cast<int>(std::lround(o.searchXY / res));
-  const int D = std::max(1, static_cast<int>(std::lround(o.coarseStep / res)));
-  const int K = (2 * W + 1 + D - 1) / D;
-  const Grid coarse = maxPooled(field, D);
-
-  // The moved points' cells for every heading.
-  std::vector<int> cells(moved.size());
-  for (std::size_t i = 0; i < moved.size(); i += 2) {
-    cells[i] = static_cast<int>(std::floor((moved[i] - x0) / res));
-    cells[i + 1] = static_cast<int>(std::floor((moved[i + 1] - y0) / res));
+  if (!(x1 > x0) || !(y1 > y0)) return std::nullopt;
+  SearchGrid g;
+  g.x0 = x0;
+  g.y0 = y0;
+  g.field = likelihoodField(reference, x0, y0, static_cast<int>(std::ceil((x1 - x0) / res)) + 1,
+                            static_cast<int>(std::ceil((y1 - y0) / res)) + 1, res, o.sigma);
+  g.W = static_cast<int>(std::lround(o.searchXY / res));
+  g.D = std::max(1, static_cast<int>(std::lround(o.coarseStep / res)));
+  g.K = (2 * g.W + 1 + g.D - 1) / g.D;
+  g.coarse = maxPooled(g.field, g.D);
+  g.cells.resize(t.moved.size());
+  for (std::size_t i = 0; i < t.moved.size(); i += 2) {
+    g.cells[i] = static_cast<int>(std::floor((t.moved[i] - x0) / res));
+    g.cells[i + 1] = static_cast<int>(std::floor((t.moved[i + 1] - y0) / res));
   }
-  const float invN = 1.0f / static_cast<float>(n);
+  return g;
+}
 
-  // Upper bounds of every block (Olson 2009, Sec. IV.A: the low-resolution cost is the max of
-  // the high-resolution costs it covers, so its score bounds every pose in the block).
+/// Upper bounds of every block, highest first (Olson 2009, Sec. IV.A: the low-resolution cost
+/// is the max of the high-resolution costs it covers, so its score bounds every pose in the
+/// block).
+std::vector<Block> blockBounds(const SearchGrid& g, const TurnedPoints& t) {
+  const int A = t.A, K = g.K, D = g.D, W = g.W;
+  const std::size_t n = t.n;
+  const float invN = 1.0f / static_cast<float>(n);
   std::vector<Block> blocks;
   blocks.reserve(static_cast<std::size_t>((2 * A + 1) * K * K));
   std::vector<float> acc(static_cast<std::size_t>(K * K));
   for (int a = -A; a <= A; ++a) {
     std::fill(acc.begin(), acc.end(), 0.0f);
-    const int* pc = &cells[static_cast<std::size_t>(a + A) * n * 2];
+    const int* pc = &g.cells[static_cast<std::size_t>(a + A) * n * 2];
     for (std::size_t i = 0; i < n; ++i)
       for (int ky = 0; ky < K; ++ky) {
         const int cy = pc[2 * i + 1] - W + ky * D + D - 1;
         for (int kx = 0; kx < K; ++kx)
           acc[static_cast<std::size_t>(ky * K + kx)] +=
-              coarse.at(pc[2 * i] - W + kx * D + D - 1, cy);
+              g.coarse.at(pc[2 * i] - W + kx * D + D - 1, cy);
       }
     for (int ky = 0; ky < K; ++ky)
       for (int kx = 0; kx < K; ++kx)
@@ -242,55 +269,62 @@ CorrelativeResult CorrelativeMatcher::match(const std::vector<Eigen::Vector2d>& 
   }
   std::sort(blocks.begin(), blocks.end(),
             [](const Block& l, const Block& r) { return l.bound > r.bound; });
+  return blocks;
+}
 
-  // Best first: evaluate blocks at the fine resolution until none left can reach
-  // boundRatio * best (Olson 2009, Sec. IV.B).
-  struct Peak {
-    float score;
-    int a, dx, dy;
-  };
+/// The mean field value under the points at heading step a moved by (dx, dy) cells.
+float scoreOf(const SearchGrid& g, const TurnedPoints& t, int a, int dx, int dy) {
+  const int* pc = &g.cells[static_cast<std::size_t>(a + t.A) * t.n * 2];
+  float sum = 0;
+  for (std::size_t i = 0; i < t.n; ++i) sum += g.field.at(pc[2 * i] + dx, pc[2 * i + 1] + dy);
+  return sum * (1.0f / static_cast<float>(t.n));
+}
+
+struct Peak {
+  float score;
+  int a, dx, dy;
+};
+
+/// Best first: evaluate blocks at the fine resolution until none left can reach
+/// boundRatio * best (Olson 2009, Sec. IV.B); each evaluated block's best pose.
+std::vector<Peak> searchBlocks(const std::vector<Block>& blocks, const SearchGrid& g,
+                               const TurnedPoints& t, const CorrelativeOptions& o, bool& complete) {
+  const int W = g.W, D = g.D;
   std::vector<Peak> peaks;
-  Peak best{-1.0f, 0, 0, 0};
-  result.complete = true;
+  float best = -1.0f;
+  complete = true;
   for (const Block& b : blocks) {
-    if (best.score >= 0 && b.bound < static_cast<float>(o.boundRatio) * best.score) break;
+    if (best >= 0 && b.bound < static_cast<float>(o.boundRatio) * best) break;
     if (peaks.size() >= o.maxBlocks) {
-      result.complete = false;
+      complete = false;
       break;
     }
-    const int* pc = &cells[static_cast<std::size_t>(b.angle + A) * n * 2];
     Peak local{-1.0f, b.angle, 0, 0};
     const int dx0 = -W + b.kx * D, dy0 = -W + b.ky * D;
     for (int dy = dy0; dy < dy0 + D && dy <= W; ++dy)
       for (int dx = dx0; dx < dx0 + D && dx <= W; ++dx) {
-        float sum = 0;
-        for (std::size_t i = 0; i < n; ++i) sum += field.at(pc[2 * i] + dx, pc[2 * i + 1] + dy);
-        sum *= invN;
+        const float sum = scoreOf(g, t, b.angle, dx, dy);
         if (sum > local.score) local = {sum, b.angle, dx, dy};
       }
     peaks.push_back(local);
-    if (local.score > best.score) best = local;
+    best = std::max(best, local.score);
   }
-  result.blocks = peaks.size();
-  if (best.score < 0) return result;
-  // The poses the search cannot tell apart from the best (each evaluated block's best).
-  for (const Peak& p : peaks)
-    if (p.score >= static_cast<float>(o.boundRatio) * best.score)
-      result.plausible.emplace_back((p.dx - best.dx) * res, (p.dy - best.dy) * res,
-                                    (p.a - best.a) * o.angleStep);
+  return peaks;
+}
 
-  // The competing peak: the best local maximum (no higher neighbour in x, y or heading) far
-  // enough from the best pose. A block's best on the slope of the main peak (along a corridor)
-  // has a higher neighbour in the next block and is not a peak.
+/// The competing peak: the best local maximum (no higher neighbour in x, y or heading) far
+/// enough from the best pose, if any. A block's best on the slope of the main
+/// peak (along a corridor) has a higher neighbour in the next block and is not a peak.
+std::optional<float> competingPeak(std::vector<Peak> peaks, const Peak& best, const SearchGrid& g,
+                                   const TurnedPoints& t, const CorrelativeOptions& o) {
+  const int A = t.A, W = g.W;
   const auto scoreAt = [&](int a, int dx, int dy) {
     if (a < -A || a > A || dx < -W || dx > W || dy < -W || dy > W) return -1.0f;
-    const int* pc = &cells[static_cast<std::size_t>(a + A) * n * 2];
-    float sum = 0;
-    for (std::size_t i = 0; i < n; ++i) sum += field.at(pc[2 * i] + dx, pc[2 * i + 1] + dy);
-    return sum * invN;
+    return scoreOf(g, t, a, dx, dy);
   };
   std::sort(peaks.begin(), peaks.end(),
             [](const Peak& l, const Peak& r) { return l.score > r.score; });
+  const double res = o.resolution;
   const double sep2 = (o.peakSeparation / res) * (o.peakSeparation / res);
   for (const Peak& p : peaks) {
     const double ddx = p.dx - best.dx, ddy = p.dy - best.dy;
@@ -301,10 +335,40 @@ CorrelativeResult CorrelativeMatcher::match(const std::vector<Eigen::Vector2d>& 
         for (int ex = -1; ex <= 1 && localMax; ++ex)
           if ((da || ey || ex) && scoreAt(p.a + da, p.dx + ex, p.dy + ey) > p.score)
             localMax = false;
-    if (!localMax) continue;
-    result.secondScore = p.score;
-    break;
+    if (localMax) return p.score;
   }
+  return std::nullopt;
+}
+
+}  // namespace
+
+CorrelativeResult CorrelativeMatcher::match(const std::vector<Eigen::Vector2d>& reference,
+                                            const Scan2D& scan, const CPose2D& guess) const {
+  const CorrelativeOptions& o = options_;
+  CorrelativeResult result;
+  const std::vector<Eigen::Vector2d> pts = thinnedPoints(scan, o);
+  result.points = pts.size();
+  if (pts.size() < 3 || reference.empty()) return result;
+  const TurnedPoints turned = turnedPoints(pts, guess, o);
+  const std::optional<SearchGrid> grid = searchGrid(reference, turned, o);
+  if (!grid) return result;
+  const std::vector<Peak> peaks =
+      searchBlocks(blockBounds(*grid, turned), *grid, turned, o, result.complete);
+  result.blocks = peaks.size();
+  // the first of the highest (as the search found them)
+  Peak best{-1.0f, 0, 0, 0};
+  for (const Peak& p : peaks)
+    if (p.score > best.score) best = p;
+  if (best.score < 0) return result;
+  const double res = o.resolution;
+  // The poses the search cannot tell apart from the best (each evaluated block's best).
+  for (const Peak& p : peaks)
+    if (p.score >= static_cast<float>(o.boundRatio) * best.score)
+      result.plausible.emplace_back((p.dx - best.dx) * res, (p.dy - best.dy) * res,
+                                    (p.a - best.a) * o.angleStep);
+  if (const auto second = competingPeak(peaks, best, *grid, turned, o))
+    result.secondScore = *second;
+  const int W = grid->W, A = turned.A;
   result.ok = true;
   result.score = best.score;
   result.atWindowEdge = (W > 0 && (std::abs(best.dx) >= W || std::abs(best.dy) >= W)) ||

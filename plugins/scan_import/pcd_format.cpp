@@ -33,10 +33,9 @@ ScalarKind kindOf(char t) {
   return t == 'F' ? ScalarKind::Float : (t == 'I' ? ScalarKind::Signed : ScalarKind::Unsigned);
 }
 
-}  // namespace
-
-ScanData readPcd(const std::string& path, const CloudReadOptions& o, PcdHeader* headerOut) {
-  InputStream in(path);
+/// The header up to and including its DATA line, checked: every field with its size, type and
+/// count, the point count agreeing with WIDTH x HEIGHT.
+PcdHeader parsePcdHeader(InputStream& in, const std::string& path) {
   PcdHeader h;
   std::string line;
   std::map<std::string, std::uint64_t> seen;
@@ -148,157 +147,212 @@ ScanData readPcd(const std::string& path, const CloudReadOptions& o, PcdHeader* 
                     "POINTS " + std::to_string(h.points) + " differs from WIDTH x HEIGHT = " +
                         std::to_string(h.width) + " x " + std::to_string(h.height));
 
+  return h;
+}
+
+/// Where x, y, z and the intensity sit in a point: bytes of a binary record, numbers of an
+/// ascii line.
+struct PcdLayout {
   int ix = -1, iy = -1, iz = -1, ii = -1;
-  std::vector<std::size_t> byteOffset(h.fields.size()), tokenOffset(h.fields.size());
-  std::size_t record = 0, tokens = 0;
+  std::vector<std::size_t> byteOffset, tokenOffset;
+  std::size_t record = 0, tokens = 0;  ///< bytes per binary record, numbers per ascii line
+};
+
+PcdLayout layoutOf(const PcdHeader& h, const CloudReadOptions& o, const std::string& path) {
+  PcdLayout l;
+  l.byteOffset.resize(h.fields.size());
+  l.tokenOffset.resize(h.fields.size());
   for (std::size_t i = 0; i < h.fields.size(); ++i) {
     const auto& f = h.fields[i];
-    if (f.name == "x") ix = static_cast<int>(i);
-    if (f.name == "y") iy = static_cast<int>(i);
-    if (f.name == "z") iz = static_cast<int>(i);
-    if (!o.intensityField.empty() && f.name == o.intensityField) ii = static_cast<int>(i);
-    byteOffset[i] = record;
-    tokenOffset[i] = tokens;
-    record += f.size * f.count;
-    tokens += f.count;
+    if (f.name == "x") l.ix = static_cast<int>(i);
+    if (f.name == "y") l.iy = static_cast<int>(i);
+    if (f.name == "z") l.iz = static_cast<int>(i);
+    if (!o.intensityField.empty() && f.name == o.intensityField) l.ii = static_cast<int>(i);
+    l.byteOffset[i] = l.record;
+    l.tokenOffset[i] = l.tokens;
+    l.record += f.size * f.count;
+    l.tokens += f.count;
   }
-  if (ix < 0 || iy < 0 || iz < 0)
+  if (l.ix < 0 || l.iy < 0 || l.iz < 0)
     throw DataError(path, DataError::kNoRecord, "FIELDS lacks x, y or z (expected at least x y z)");
-  if (record > kMaxPointRecordBytes)
+  if (l.record > kMaxPointRecordBytes)
     throw DataError(path, DataError::kNoRecord,
-                    "a point record of " + std::to_string(record) +
+                    "a point record of " + std::to_string(l.record) +
                         " bytes (the fields' SIZE x COUNT), more than the " +
                         std::to_string(kMaxPointRecordBytes) + " a reader accepts");
-  if (h.points > std::numeric_limits<std::size_t>::max() / record)
+  if (h.points > std::numeric_limits<std::size_t>::max() / l.record)
     throw DataError(path, DataError::kNoRecord,
-                    "POINTS " + std::to_string(h.points) + " of " + std::to_string(record) +
+                    "POINTS " + std::to_string(h.points) + " of " + std::to_string(l.record) +
                         "-byte records: more data than any file holds");
+  return l;
+}
 
+/// Appends the points to the scan, each checked for a plausible coordinate.
+class PointSink {
+ public:
+  PointSink(ScanData& scan, const CloudReadOptions& o, const std::string& path, bool intensity)
+      : scan_(scan), o_(o), path_(path), intensity_(intensity), scale_(metresPer(o.unit)) {}
+
+  /// `line`: the ascii line the point was read from, 0 for binary data.
+  void push(double x, double y, double z, double intensity, std::uint64_t line = 0) {
+    const auto p = toMrpt(o_.axes, x, y, z, scale_);
+    if (const std::string bad = implausibleCoordinate(p); !bad.empty())
+      throw DataError(path_, DataError::kNoRecord,
+                      "point " + std::to_string(scan_.points.size()) +
+                          (line ? " (" + lineRef(line) + ")" : "") + ": " + bad);
+    scan_.points.emplace_back(static_cast<float>(p.x), static_cast<float>(p.y),
+                              static_cast<float>(p.z));
+    if (intensity_) scan_.intensity.push_back(static_cast<float>(intensity));
+  }
+
+ private:
+  ScanData& scan_;
+  const CloudReadOptions& o_;
+  const std::string& path_;
+  bool intensity_;
+  double scale_;
+};
+
+/// `DATA ascii`: one point per line, its numbers the fields with their counts.
+void readAscii(InputStream& in, const PcdHeader& h, const PcdLayout& l, const std::string& path,
+               PointSink& sink) {
+  std::string line;
+  std::vector<double> v;
+  NumberError err;
+  std::size_t n = 0;
+  while (in.readLine(line)) {
+    const std::string_view body = trim(stripComment(line));
+    if (body.empty()) continue;
+    if (n == h.points)
+      throw DataError(path, DataError::kNoRecord,
+                      lineRef(in.lineNumber()) + ": more data than the " +
+                          std::to_string(h.points) + " points the header declares");
+    if (!parseNumbers(body, v, &err))
+      throw DataError(path, DataError::kNoRecord,
+                      lineRef(in.lineNumber()) + ", " + describe(err) + " (point " +
+                          std::to_string(n) + ": expected " + std::to_string(l.tokens) +
+                          " numbers)");
+    if (v.size() != l.tokens)
+      throw DataError(path, DataError::kNoRecord,
+                      lineRef(in.lineNumber()) + ": " + std::to_string(v.size()) +
+                          " numbers for point " + std::to_string(n) + ", expected " +
+                          std::to_string(l.tokens) + " (FIELDS with their COUNTs)");
+    auto val = [&](int i) { return v[l.tokenOffset[static_cast<std::size_t>(i)]]; };
+    sink.push(val(l.ix), val(l.iy), val(l.iz), l.ii >= 0 ? val(l.ii) : 0.0, in.lineNumber());
+    ++n;
+  }
+  if (n != h.points)
+    throw DataError(path, DataError::kNoRecord,
+                    "truncated: " + std::to_string(n) +
+                        " point lines after the header, the header declares " +
+                        std::to_string(h.points));
+}
+
+double fieldValue(const PcdField& f, const unsigned char* bytes) {
+  return decodeScalar(bytes, kindOf(f.type), f.size, false);
+}
+
+/// `DATA binary`: packed little-endian records, read 4,096 at a time.
+void readBinary(InputStream& in, const PcdHeader& h, const PcdLayout& l, const std::string& path,
+                PointSink& sink) {
+  const std::size_t record = l.record;
+  std::vector<unsigned char> buf(record * 4096);
+  std::size_t n = 0;
+  while (n < h.points) {
+    const std::size_t want = std::min<std::size_t>(4096, h.points - n);
+    const std::size_t got = in.read(reinterpret_cast<char*>(buf.data()), want * record);
+    const std::size_t full = got / record;
+    for (std::size_t k = 0; k < full; ++k) {
+      const unsigned char* rec = buf.data() + k * record;
+      auto val = [&](int i) {
+        const auto f = static_cast<std::size_t>(i);
+        return fieldValue(h.fields[f], rec + l.byteOffset[f]);
+      };
+      sink.push(val(l.ix), val(l.iy), val(l.iz), l.ii >= 0 ? val(l.ii) : 0.0);
+    }
+    n += full;
+    if (got < want * record)
+      throw DataError(path, DataError::kNoRecord,
+                      "truncated binary data at byte offset " + std::to_string(in.offset()) +
+                          ": point " + std::to_string(n) + " of " + std::to_string(h.points) +
+                          " is incomplete (expected " + std::to_string(h.points * record) +
+                          " bytes of " + std::to_string(record) + "-byte records from offset " +
+                          std::to_string(h.dataOffset) + ")");
+  }
+}
+
+/// `DATA binary_compressed`: two little-endian uint32 sizes, then the LZF-compressed fields
+/// stored one after the other.
+void readBinaryCompressed(InputStream& in, const PcdHeader& h, const PcdLayout& l,
+                          const std::string& path, PointSink& sink) {
+  unsigned char sizesBuf[8];
+  if (in.read(reinterpret_cast<char*>(sizesBuf), 8) != 8)
+    throw DataError(path, DataError::kNoRecord,
+                    "truncated at byte offset " + std::to_string(in.offset()) +
+                        ": expected the two uint32 sizes of binary_compressed data");
+  const auto compressed =
+      static_cast<std::size_t>(decodeScalar(sizesBuf, ScalarKind::Unsigned, 4, false));
+  const auto uncompressed =
+      static_cast<std::size_t>(decodeScalar(sizesBuf + 4, ScalarKind::Unsigned, 4, false));
+  if (uncompressed != h.points * l.record)
+    throw DataError(path, DataError::kNoRecord,
+                    "binary_compressed data declares " + std::to_string(uncompressed) +
+                        " bytes, the header's fields need " + std::to_string(h.points * l.record));
+  // Read in slices: the buffer grows with the bytes present, not with the declared size.
+  std::vector<unsigned char> packed;
+  while (packed.size() < compressed) {
+    const std::size_t have = packed.size();
+    const std::size_t slice = std::min<std::size_t>(compressed - have, std::size_t{1} << 20);
+    packed.resize(have + slice);
+    const std::size_t got = in.read(reinterpret_cast<char*>(packed.data() + have), slice);
+    if (got != slice)
+      throw DataError(path, DataError::kNoRecord,
+                      "truncated at byte offset " + std::to_string(in.offset()) + ": " +
+                          std::to_string(have + got) + " of " + std::to_string(compressed) +
+                          " compressed bytes");
+  }
+  if (uncompressed > kLzfMaxExpansion * compressed)
+    throw DataError(path, DataError::kNoRecord,
+                    "binary_compressed data declares " + std::to_string(uncompressed) +
+                        " bytes from " + std::to_string(compressed) +
+                        " compressed ones: LZF expands at most " +
+                        std::to_string(kLzfMaxExpansion) + " times");
+  std::vector<unsigned char> raw(uncompressed);
+  if (uncompressed > 0 && !lzfDecompress(packed.data(), compressed, raw.data(), uncompressed))
+    throw DataError(path, DataError::kNoRecord,
+                    "corrupt LZF data after byte offset " + std::to_string(h.dataOffset + 8));
+  // Fields one after the other: field i of point k at points * byteOffset[i] + k * size * count.
+  for (std::size_t k = 0; k < h.points; ++k) {
+    auto val = [&](int i) {
+      const auto& f = h.fields[static_cast<std::size_t>(i)];
+      return fieldValue(f, raw.data() + h.points * l.byteOffset[static_cast<std::size_t>(i)] +
+                               k * f.size * f.count);
+    };
+    sink.push(val(l.ix), val(l.iy), val(l.iz), l.ii >= 0 ? val(l.ii) : 0.0);
+  }
+}
+
+}  // namespace
+
+ScanData readPcd(const std::string& path, const CloudReadOptions& o, PcdHeader* headerOut) {
+  InputStream in(path);
+  const PcdHeader h = parsePcdHeader(in, path);
+  const PcdLayout l = layoutOf(h, o, path);
   ScanData scan;
   scan.file = path;
   scan.width = h.width;
   scan.height = h.height;
-  scan.columns = tokens;
-  const double s = metresPer(o.unit);
-  scan.origin = toMrpt(o.axes, h.viewpoint[0], h.viewpoint[1], h.viewpoint[2], s);
+  scan.columns = l.tokens;
+  scan.origin = toMrpt(o.axes, h.viewpoint[0], h.viewpoint[1], h.viewpoint[2], metresPer(o.unit));
   scan.points.reserve(reservedPoints(h.points));
-  if (ii >= 0) scan.intensity.reserve(reservedPoints(h.points));
-  auto push = [&](double x, double y, double z, double inten) {
-    const auto p = toMrpt(o.axes, x, y, z, s);
-    if (const std::string bad = implausibleCoordinate(p); !bad.empty())
-      throw DataError(path, DataError::kNoRecord,
-                      "point " + std::to_string(scan.points.size()) +
-                          (h.data == "ascii" ? " (" + lineRef(in.lineNumber()) + ")" : "") + ": " +
-                          bad);
-    scan.points.emplace_back(static_cast<float>(p.x), static_cast<float>(p.y),
-                             static_cast<float>(p.z));
-    if (ii >= 0) scan.intensity.push_back(static_cast<float>(inten));
-  };
-  auto fieldKind = [&](int i) { return kindOf(h.fields[static_cast<std::size_t>(i)].type); };
-  auto fieldSize = [&](int i) { return h.fields[static_cast<std::size_t>(i)].size; };
-
-  if (h.data == "ascii") {
-    std::vector<double> v;
-    NumberError err;
-    std::size_t n = 0;
-    while (in.readLine(line)) {
-      const std::string_view body = trim(stripComment(line));
-      if (body.empty()) continue;
-      if (n == h.points)
-        throw DataError(path, DataError::kNoRecord,
-                        lineRef(in.lineNumber()) + ": more data than the " +
-                            std::to_string(h.points) + " points the header declares");
-      if (!parseNumbers(body, v, &err))
-        throw DataError(path, DataError::kNoRecord,
-                        lineRef(in.lineNumber()) + ", " + describe(err) + " (point " +
-                            std::to_string(n) + ": expected " + std::to_string(tokens) +
-                            " numbers)");
-      if (v.size() != tokens)
-        throw DataError(path, DataError::kNoRecord,
-                        lineRef(in.lineNumber()) + ": " + std::to_string(v.size()) +
-                            " numbers for point " + std::to_string(n) + ", expected " +
-                            std::to_string(tokens) + " (FIELDS with their COUNTs)");
-      auto val = [&](int i) { return v[tokenOffset[static_cast<std::size_t>(i)]]; };
-      push(val(ix), val(iy), val(iz), ii >= 0 ? val(ii) : 0.0);
-      ++n;
-    }
-    if (n != h.points)
-      throw DataError(path, DataError::kNoRecord,
-                      "truncated: " + std::to_string(n) +
-                          " point lines after the header, the header declares " +
-                          std::to_string(h.points));
-  } else if (h.data == "binary") {
-    std::vector<unsigned char> buf(record * 4096);
-    std::size_t n = 0;
-    while (n < h.points) {
-      const std::size_t want = std::min<std::size_t>(4096, h.points - n);
-      const std::size_t got = in.read(reinterpret_cast<char*>(buf.data()), want * record);
-      const std::size_t full = got / record;
-      for (std::size_t k = 0; k < full; ++k) {
-        const unsigned char* rec = buf.data() + k * record;
-        auto val = [&](int i) {
-          return decodeScalar(rec + byteOffset[static_cast<std::size_t>(i)], fieldKind(i),
-                              fieldSize(i), false);
-        };
-        push(val(ix), val(iy), val(iz), ii >= 0 ? val(ii) : 0.0);
-      }
-      n += full;
-      if (got < want * record)
-        throw DataError(path, DataError::kNoRecord,
-                        "truncated binary data at byte offset " + std::to_string(in.offset()) +
-                            ": point " + std::to_string(n) + " of " + std::to_string(h.points) +
-                            " is incomplete (expected " + std::to_string(h.points * record) +
-                            " bytes of " + std::to_string(record) + "-byte records from offset " +
-                            std::to_string(h.dataOffset) + ")");
-    }
-  } else {  // binary_compressed
-    unsigned char sizesBuf[8];
-    if (in.read(reinterpret_cast<char*>(sizesBuf), 8) != 8)
-      throw DataError(path, DataError::kNoRecord,
-                      "truncated at byte offset " + std::to_string(in.offset()) +
-                          ": expected the two uint32 sizes of binary_compressed data");
-    const auto compressed =
-        static_cast<std::size_t>(decodeScalar(sizesBuf, ScalarKind::Unsigned, 4, false));
-    const auto uncompressed =
-        static_cast<std::size_t>(decodeScalar(sizesBuf + 4, ScalarKind::Unsigned, 4, false));
-    if (uncompressed != h.points * record)
-      throw DataError(path, DataError::kNoRecord,
-                      "binary_compressed data declares " + std::to_string(uncompressed) +
-                          " bytes, the header's fields need " + std::to_string(h.points * record));
-    // Read in slices: the buffer grows with the bytes present, not with the declared size.
-    std::vector<unsigned char> packed;
-    while (packed.size() < compressed) {
-      const std::size_t have = packed.size();
-      const std::size_t slice = std::min<std::size_t>(compressed - have, std::size_t{1} << 20);
-      packed.resize(have + slice);
-      const std::size_t got = in.read(reinterpret_cast<char*>(packed.data() + have), slice);
-      if (got != slice)
-        throw DataError(path, DataError::kNoRecord,
-                        "truncated at byte offset " + std::to_string(in.offset()) + ": " +
-                            std::to_string(have + got) + " of " + std::to_string(compressed) +
-                            " compressed bytes");
-    }
-    if (uncompressed > kLzfMaxExpansion * compressed)
-      throw DataError(path, DataError::kNoRecord,
-                      "binary_compressed data declares " + std::to_string(uncompressed) +
-                          " bytes from " + std::to_string(compressed) +
-                          " compressed ones: LZF expands at most " +
-                          std::to_string(kLzfMaxExpansion) + " times");
-    std::vector<unsigned char> raw(uncompressed);
-    if (uncompressed > 0 && !lzfDecompress(packed.data(), compressed, raw.data(), uncompressed))
-      throw DataError(path, DataError::kNoRecord,
-                      "corrupt LZF data after byte offset " + std::to_string(h.dataOffset + 8));
-    // Fields one after the other: field i of point k at points * byteOffset[i] + k * size * count.
-    for (std::size_t k = 0; k < h.points; ++k) {
-      auto val = [&](int i) {
-        const auto& f = h.fields[static_cast<std::size_t>(i)];
-        const unsigned char* p =
-            raw.data() + h.points * byteOffset[static_cast<std::size_t>(i)] + k * f.size * f.count;
-        return decodeScalar(p, kindOf(f.type), f.size, false);
-      };
-      push(val(ix), val(iy), val(iz), ii >= 0 ? val(ii) : 0.0);
-    }
-  }
+  if (l.ii >= 0) scan.intensity.reserve(reservedPoints(h.points));
+  PointSink sink(scan, o, path, l.ii >= 0);
+  if (h.data == "ascii")
+    readAscii(in, h, l, path, sink);
+  else if (h.data == "binary")
+    readBinary(in, h, l, path, sink);
+  else
+    readBinaryCompressed(in, h, l, path, sink);
   if (headerOut) *headerOut = h;
   return scan;
 }

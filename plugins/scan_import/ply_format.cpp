@@ -49,16 +49,22 @@ struct PlyElement {
 
 std::string lineRef(std::uint64_t line) { return "line " + std::to_string(line); }
 
-}  // namespace
+enum class PlyFormat { Ascii, Little, Big };
 
-ScanData readPly(const std::string& path, const CloudReadOptions& o) {
-  InputStream in(path);
-  std::string line;
-  if (!in.readLine(line) || trim(line) != "ply")
-    throw DataError(path, DataError::kNoRecord, "line 1: expected 'ply' (not a PLY file)");
-  enum class Fmt { Ascii, Little, Big } fmt = Fmt::Ascii;
-  bool haveFormat = false;
+struct PlyHeader {
+  PlyFormat format = PlyFormat::Ascii;
   std::vector<PlyElement> elements;
+  std::size_t vertex = 0;  ///< index of the vertex element
+};
+
+/// The header after the 'ply' line, up to 'end_header': the format, the elements with their
+/// properties, and which element holds the points.
+PlyHeader parsePlyHeader(InputStream& in, const std::string& path) {
+  std::string line;
+  PlyHeader h;
+  auto& fmt = h.format;
+  auto& elements = h.elements;
+  bool haveFormat = false;
   for (;;) {
     if (!in.readLine(line))
       throw DataError(path, DataError::kNoRecord, "the header has no 'end_header' line");
@@ -71,11 +77,11 @@ ScanData readPly(const std::string& path, const CloudReadOptions& o) {
       if (w.size() != 3 || w[2] != "1.0")
         throw DataError(path, DataError::kNoRecord, lineRef(ln) + ": expected 'format <type> 1.0'");
       if (w[1] == "ascii")
-        fmt = Fmt::Ascii;
+        fmt = PlyFormat::Ascii;
       else if (w[1] == "binary_little_endian")
-        fmt = Fmt::Little;
+        fmt = PlyFormat::Little;
       else if (w[1] == "binary_big_endian")
-        fmt = Fmt::Big;
+        fmt = PlyFormat::Big;
       else
         throw DataError(path, DataError::kNoRecord,
                         lineRef(ln) + ": format '" + std::string(w[1]) +
@@ -128,89 +134,118 @@ ScanData readPly(const std::string& path, const CloudReadOptions& o) {
     }
   if (vi == elements.size())
     throw DataError(path, DataError::kNoRecord, "no 'vertex' element (expected the points)");
-  const PlyElement& vertex = elements[vi];
+  h.vertex = vi;
+  return h;
+}
+
+/// Which vertex properties are x, y, z and the intensity.
+struct VertexLayout {
   int ix = -1, iy = -1, iz = -1, ii = -1;
+};
+
+VertexLayout layoutOf(const PlyElement& vertex, const CloudReadOptions& o,
+                      const std::string& path) {
+  VertexLayout l;
   for (std::size_t i = 0; i < vertex.props.size(); ++i) {
     const auto& p = vertex.props[i];
     if (p.list) continue;
-    if (p.name == "x") ix = static_cast<int>(i);
-    if (p.name == "y") iy = static_cast<int>(i);
-    if (p.name == "z") iz = static_cast<int>(i);
+    if (p.name == "x") l.ix = static_cast<int>(i);
+    if (p.name == "y") l.iy = static_cast<int>(i);
+    if (p.name == "z") l.iz = static_cast<int>(i);
     if (!o.intensityField.empty() &&
         (p.name == o.intensityField || p.name == "scalar_" + o.intensityField))
-      ii = static_cast<int>(i);
+      l.ii = static_cast<int>(i);
   }
-  if (ix < 0 || iy < 0 || iz < 0)
+  if (l.ix < 0 || l.iy < 0 || l.iz < 0)
     throw DataError(path, DataError::kNoRecord,
                     lineRef(vertex.line) + ": the vertex element lacks x, y or z");
+  return l;
+}
 
-  ScanData scan;
-  scan.file = path;
-  const double s = metresPer(o.unit);
-  scan.points.reserve(reservedPoints(vertex.count));
-  if (ii >= 0) scan.intensity.reserve(reservedPoints(vertex.count));
-  std::vector<double> values(vertex.props.size(), 0.0);
-  auto push = [&]() {
-    const auto p =
-        toMrpt(o.axes, values[static_cast<std::size_t>(ix)], values[static_cast<std::size_t>(iy)],
-               values[static_cast<std::size_t>(iz)], s);
+/// Appends a vertex, from the values of its properties, to the scan; checks its coordinate.
+class VertexSink {
+ public:
+  VertexSink(ScanData& scan, const VertexLayout& l, const CloudReadOptions& o,
+             const std::string& path)
+      : scan_(scan), l_(l), o_(o), path_(path), scale_(metresPer(o.unit)) {}
+
+  /// `line`: the ascii line the vertex was read from, 0 for binary data.
+  void push(const std::vector<double>& values, std::uint64_t line = 0) {
+    auto at = [&](int i) { return values[static_cast<std::size_t>(i)]; };
+    const auto p = toMrpt(o_.axes, at(l_.ix), at(l_.iy), at(l_.iz), scale_);
     if (const std::string bad = implausibleCoordinate(p); !bad.empty())
-      throw DataError(path, DataError::kNoRecord,
-                      "vertex " + std::to_string(scan.points.size()) +
-                          (fmt == Fmt::Ascii ? " (" + lineRef(in.lineNumber()) + ")" : "") + ": " +
-                          bad);
-    scan.points.emplace_back(static_cast<float>(p.x), static_cast<float>(p.y),
-                             static_cast<float>(p.z));
-    if (ii >= 0) scan.intensity.push_back(static_cast<float>(values[static_cast<std::size_t>(ii)]));
-  };
-
-  if (fmt == Fmt::Ascii) {
-    std::vector<double> v;
-    NumberError err;
-    for (std::size_t e = 0; e <= vi; ++e) {
-      const PlyElement& el = elements[e];
-      for (std::size_t k = 0; k < el.count; ++k) {
-        do {
-          if (!in.readLine(line))
-            throw DataError(path, DataError::kNoRecord,
-                            "truncated: the data ends at " + el.name + " " + std::to_string(k) +
-                                " of " + std::to_string(el.count) + " (after line " +
-                                std::to_string(in.lineNumber()) + ")");
-        } while (trim(line).empty());
-        if (e < vi) continue;  // skipped element: one line each
-        if (!parseNumbers(trim(line), v, &err))
-          throw DataError(path, DataError::kNoRecord,
-                          lineRef(in.lineNumber()) + ", " + describe(err) + " (vertex " +
-                              std::to_string(k) + ")");
-        std::size_t t = 0;
-        for (std::size_t pi = 0; pi < el.props.size(); ++pi) {
-          const auto& p = el.props[pi];
-          if (t >= v.size())
-            throw DataError(path, DataError::kNoRecord,
-                            lineRef(in.lineNumber()) + ": too few values for vertex " +
-                                std::to_string(k) + " (property '" + p.name + "' missing)");
-          if (p.list) {
-            const double c = v[t++];
-            if (c < 0 || c != std::floor(c) || c > static_cast<double>(v.size() - t))
-              throw DataError(path, DataError::kNoRecord,
-                              lineRef(in.lineNumber()) + ": bad list length");
-            t += static_cast<std::size_t>(c);
-          } else {
-            values[pi] = v[t++];
-          }
-        }
-        if (t != v.size())
-          throw DataError(path, DataError::kNoRecord,
-                          lineRef(in.lineNumber()) + ": " + std::to_string(v.size()) +
-                              " values for vertex " + std::to_string(k) + ", expected " +
-                              std::to_string(t));
-        push();
-      }
-    }
-    return scan;
+      throw DataError(path_, DataError::kNoRecord,
+                      "vertex " + std::to_string(scan_.points.size()) +
+                          (line ? " (" + lineRef(line) + ")" : "") + ": " + bad);
+    scan_.points.emplace_back(static_cast<float>(p.x), static_cast<float>(p.y),
+                              static_cast<float>(p.z));
+    if (l_.ii >= 0) scan_.intensity.push_back(static_cast<float>(at(l_.ii)));
   }
 
-  const bool big = fmt == Fmt::Big;
+ private:
+  ScanData& scan_;
+  const VertexLayout& l_;
+  const CloudReadOptions& o_;
+  const std::string& path_;
+  double scale_;
+};
+
+/// `format ascii`: one line per element; the elements before the vertices are skipped.
+void readPlyAscii(InputStream& in, const PlyHeader& h, const std::string& path, VertexSink& sink) {
+  const std::size_t vi = h.vertex;
+  const auto& elements = h.elements;
+  std::string line;
+  std::vector<double> values(elements[vi].props.size(), 0.0);
+  std::vector<double> v;
+  NumberError err;
+  for (std::size_t e = 0; e <= vi; ++e) {
+    const PlyElement& el = elements[e];
+    for (std::size_t k = 0; k < el.count; ++k) {
+      do {
+        if (!in.readLine(line))
+          throw DataError(path, DataError::kNoRecord,
+                          "truncated: the data ends at " + el.name + " " + std::to_string(k) +
+                              " of " + std::to_string(el.count) + " (after line " +
+                              std::to_string(in.lineNumber()) + ")");
+      } while (trim(line).empty());
+      if (e < vi) continue;  // skipped element: one line each
+      if (!parseNumbers(trim(line), v, &err))
+        throw DataError(path, DataError::kNoRecord,
+                        lineRef(in.lineNumber()) + ", " + describe(err) + " (vertex " +
+                            std::to_string(k) + ")");
+      std::size_t t = 0;
+      for (std::size_t pi = 0; pi < el.props.size(); ++pi) {
+        const auto& p = el.props[pi];
+        if (t >= v.size())
+          throw DataError(path, DataError::kNoRecord,
+                          lineRef(in.lineNumber()) + ": too few values for vertex " +
+                              std::to_string(k) + " (property '" + p.name + "' missing)");
+        if (p.list) {
+          const double c = v[t++];
+          if (c < 0 || c != std::floor(c) || c > static_cast<double>(v.size() - t))
+            throw DataError(path, DataError::kNoRecord,
+                            lineRef(in.lineNumber()) + ": bad list length");
+          t += static_cast<std::size_t>(c);
+        } else {
+          values[pi] = v[t++];
+        }
+      }
+      if (t != v.size())
+        throw DataError(path, DataError::kNoRecord,
+                        lineRef(in.lineNumber()) + ": " + std::to_string(v.size()) +
+                            " values for vertex " + std::to_string(k) + ", expected " +
+                            std::to_string(t));
+      sink.push(values, in.lineNumber());
+    }
+  }
+}
+
+/// `format binary_*_endian`: packed elements; lists of the skipped elements read in slices.
+void readPlyBinary(InputStream& in, const PlyHeader& h, const std::string& path, VertexSink& sink) {
+  const std::size_t vi = h.vertex;
+  const auto& elements = h.elements;
+  std::vector<double> values(elements[vi].props.size(), 0.0);
+  const bool big = h.format == PlyFormat::Big;
   unsigned char b[8];
   auto readExactly = [&](std::size_t n, const PlyElement& el, std::size_t k,
                          const std::string& what) {
@@ -248,12 +283,33 @@ ScanData readPly(const std::string& path, const CloudReadOptions& o) {
           }
         } else {
           readExactly(p.type.size, el, k, "property '" + p.name + "'");
-          values[pi] = decodeScalar(b, p.type.kind, p.type.size, big);
+          if (e == vi) values[pi] = decodeScalar(b, p.type.kind, p.type.size, big);
         }
       }
-      if (e == vi) push();
+      if (e == vi) sink.push(values);
     }
   }
+}
+
+}  // namespace
+
+ScanData readPly(const std::string& path, const CloudReadOptions& o) {
+  InputStream in(path);
+  std::string line;
+  if (!in.readLine(line) || trim(line) != "ply")
+    throw DataError(path, DataError::kNoRecord, "line 1: expected 'ply' (not a PLY file)");
+  const PlyHeader h = parsePlyHeader(in, path);
+  const PlyElement& vertex = h.elements[h.vertex];
+  const VertexLayout l = layoutOf(vertex, o, path);
+  ScanData scan;
+  scan.file = path;
+  scan.points.reserve(reservedPoints(vertex.count));
+  if (l.ii >= 0) scan.intensity.reserve(reservedPoints(vertex.count));
+  VertexSink sink(scan, l, o, path);
+  if (h.format == PlyFormat::Ascii)
+    readPlyAscii(in, h, path, sink);
+  else
+    readPlyBinary(in, h, path, sink);
   return scan;
 }
 

@@ -116,6 +116,44 @@ bool ObservationLabels::vectorized() const {
 #endif
 }
 
+namespace {
+
+/// The segments of one ray: free part, occupied part and its four lateral copies (Fig. 3);
+/// with back walks a hit ray's free part is walked from its end (walk(.., back = true)).
+template <class Walk>
+void forEachSegment(const MeasuredRay& r, const Parts& p, bool backWalks, Walk&& walk) {
+  const bool back = backWalks && r.hit;
+  if (p.free) walk(r.origin, p.freeEnd, kFree, false, back);
+  if (!p.occupied) return;
+  if (back && p.free && p.point) return;  // its back walk's start voxel, marked with those
+  walk(p.occBegin, p.occEnd, kOccupied, true, false);
+  if (p.lateral > 0) {
+    const float l = p.lateral;
+    const Vec3f offs[4] = {{l * p.u.x, l * p.u.y, l * p.u.z},
+                           {-l * p.u.x, -l * p.u.y, -l * p.u.z},
+                           {l * p.v.x, l * p.v.y, l * p.v.z},
+                           {-l * p.v.x, -l * p.v.y, -l * p.v.z}};
+    for (const auto& o : offs) walk(plus(p.occBegin, o), plus(p.occEnd, o), kOccupied, true, false);
+  }
+}
+
+}  // namespace
+
+/// The extreme coordinates of the rays' parts (keyOf is monotonic: the same keys as per point).
+struct ObservationLabels::Bounds {
+  float lo[3] = {std::numeric_limits<float>::max(), std::numeric_limits<float>::max(),
+                 std::numeric_limits<float>::max()};
+  float hi[3] = {std::numeric_limits<float>::lowest(), std::numeric_limits<float>::lowest(),
+                 std::numeric_limits<float>::lowest()};
+  void grow(const Vec3f& p, float pad) {
+    const float c[3] = {p.x, p.y, p.z};
+    for (int i = 0; i < 3; ++i) {
+      lo[i] = std::min(lo[i], c[i] - pad);
+      hi[i] = std::max(hi[i], c[i] + pad);
+    }
+  }
+};
+
 void ObservationLabels::label(const std::vector<MeasuredRay>& rays, const LabelingOptions& options,
                               std::size_t maxScratchVoxels) {
   if (options.backWalkStop > 0 && options.occupiedFraction > 0)
@@ -128,55 +166,47 @@ void ObservationLabels::label(const std::vector<MeasuredRay>& rays, const Labeli
   counts_ = {};
   counts_.rays = rays.size();
   const bool fast = vectorized();
+  const Bounds bounds = collectRays(rays, options, fast);
+  if (rays.empty()) {
+    n_ = {0, 0, 0};
+    labels_.clear();
+    dirty_.clear();
+    return;
+  }
+  allocateBox(bounds, options, fast, maxScratchVoxels);
+  walkRays(rays, options, fast);
+  counts_.backWalks = backStarts_.size();
+  if (marks_)
+    countMarkedLabels();
+  else
+    labelsFromCounts(options.occupiedFraction);
+}
+
+void ObservationLabels::queueSegment(const Vec3f& from, const Vec3f& to, std::uint8_t label,
+                                     bool back) {
+  if (back)
+    backSegments_.push(to, from);  // from the point towards the sensor
+  else if (label == kOccupied && from.x == to.x && from.y == to.y && from.z == to.z)
+    occPoints_.push_back(to);  // the point model's end voxel: a mark, no walk
+  else
+    (label == kOccupied ? occSegments_ : freeSegments_).push(from, to);
+}
+
+ObservationLabels::Bounds ObservationLabels::collectRays(const std::vector<MeasuredRay>& rays,
+                                                         const LabelingOptions& options,
+                                                         bool fast) {
   freeSegments_.clear();
   backSegments_.clear();
   occSegments_.clear();
   occPoints_.clear();
-  // the segments of one ray: free part, occupied part and its four lateral copies (Fig. 3)
-  // (with back walks, a hit ray's free part is walked from its end: walk(.., back = true))
   const bool backWalks = backStop_ > 0;
-  auto segments = [backWalks](const MeasuredRay& r, const Parts& p, auto&& walk) {
-    const bool back = backWalks && r.hit;
-    if (p.free) walk(r.origin, p.freeEnd, kFree, false, back);
-    if (!p.occupied) return;
-    if (back && p.free && p.point) return;  // its back walk's start voxel, marked with those
-    walk(p.occBegin, p.occEnd, kOccupied, true, false);
-    if (p.lateral > 0) {
-      const float l = p.lateral;
-      const Vec3f offs[4] = {{l * p.u.x, l * p.u.y, l * p.u.z},
-                             {-l * p.u.x, -l * p.u.y, -l * p.u.z},
-                             {l * p.v.x, l * p.v.y, l * p.v.z},
-                             {-l * p.v.x, -l * p.v.y, -l * p.v.z}};
-      for (const auto& o : offs)
-        walk(plus(p.occBegin, o), plus(p.occEnd, o), kOccupied, true, false);
-    }
-  };
-  auto queue = [this](const Vec3f& from, const Vec3f& to, std::uint8_t label, bool, bool back) {
-    if (back)
-      backSegments_.push(to, from);  // from the point towards the sensor
-    else if (label == kOccupied && from.x == to.x && from.y == to.y && from.z == to.z)
-      occPoints_.push_back(to);  // the point model's end voxel: a mark, no walk
-    else
-      (label == kOccupied ? occSegments_ : freeSegments_).push(from, to);
-  };
-  // the box from the extreme coordinates (keyOf is monotonic: the same keys as per point)
-  float lo[3] = {std::numeric_limits<float>::max(), std::numeric_limits<float>::max(),
-                 std::numeric_limits<float>::max()};
-  float hi[3] = {std::numeric_limits<float>::lowest(), std::numeric_limits<float>::lowest(),
-                 std::numeric_limits<float>::lowest()};
-  auto grow = [&](const Vec3f& p, float pad) {
-    const float c[3] = {p.x, p.y, p.z};
-    for (int i = 0; i < 3; ++i) {
-      lo[i] = std::min(lo[i], c[i] - pad);
-      hi[i] = std::max(hi[i], c[i] + pad);
-    }
-  };
+  Bounds b;
   if (fast && !(options.occupiedSigmas > 0)) {
-    // the point model's parts as split() and segments() make them, without their generality
-    // (a third of the time of a back-walk observation otherwise)
+    // the point model's parts as split() and forEachSegment() make them, without their
+    // generality (a third of the time of a back-walk observation otherwise)
     for (const auto& r : rays) {
-      grow(r.origin, 0);
-      grow(r.end, 0);
+      b.grow(r.origin, 0);
+      b.grow(r.end, 0);
       const float dx = r.end.x - r.origin.x, dy = r.end.y - r.origin.y, dz = r.end.z - r.origin.z;
       if (dx * dx + dy * dy + dz * dz > 0) {  // split()'s test for a free part
         if (backWalks && r.hit) {
@@ -187,30 +217,32 @@ void ObservationLabels::label(const std::vector<MeasuredRay>& rays, const Labeli
       }
       if (r.hit) occPoints_.push_back(r.end);
     }
-  } else {
-    for (const auto& r : rays) {
-      const Parts p = split(r, options.occupiedSigmas, res_);
-      grow(r.origin, 0);
-      grow(p.freeEnd, 0);
-      if (p.occupied && !p.point) {
-        grow(p.occBegin, p.lateral);
-        grow(p.occEnd, p.lateral);
-      }
-      if (fast) segments(r, p, queue);
+    return b;
+  }
+  auto queue = [this](const Vec3f& from, const Vec3f& to, std::uint8_t label, bool, bool back) {
+    queueSegment(from, to, label, back);
+  };
+  for (const auto& r : rays) {
+    const Parts p = split(r, options.occupiedSigmas, res_);
+    b.grow(r.origin, 0);
+    b.grow(p.freeEnd, 0);
+    if (p.occupied && !p.point) {
+      b.grow(p.occBegin, p.lateral);
+      b.grow(p.occEnd, p.lateral);
     }
+    if (fast) forEachSegment(r, p, backWalks, queue);
   }
-  if (rays.empty()) {
-    n_ = {0, 0, 0};
-    labels_.clear();
-    dirty_.clear();
-    return;
-  }
+  return b;
+}
+
+void ObservationLabels::allocateBox(const Bounds& bounds, const LabelingOptions& options, bool fast,
+                                    std::size_t maxScratchVoxels) {
   // at least one voxel of margin (a walk may overshoot an axis by one voxel through rounding),
   // aligned to the store's blocks
   double total = 1;
   for (int i = 0; i < 3; ++i) {
-    k0_[i] = floorBlock(keyOf(lo[i], inv_) - 1);
-    n_[i] = ceilBlock(keyOf(hi[i], inv_) + 2) - k0_[i];
+    k0_[i] = floorBlock(keyOf(bounds.lo[i], inv_) - 1);
+    n_[i] = ceilBlock(keyOf(bounds.hi[i], inv_) + 2) - k0_[i];
     total *= n_[i];
   }
   if (total > static_cast<double>(maxScratchVoxels))
@@ -226,15 +258,18 @@ void ObservationLabels::label(const std::vector<MeasuredRay>& rays, const Labeli
   if (marks_) {
     labels_.assign(size, kNoLabel);
   } else {
-    labels_.resize(size);  // every entry of the box is written below
+    labels_.resize(size);  // every entry of the box is written by labelsFromCounts()
     growScratch(occ_, size);
     growScratch(free_, size);
     occ_.assign(size, 0);
     free_.assign(size, 0);
   }
-
   backStarts_.clear();
   if (backStop_ > 0) claimed_.assign((size + 63) / 64, 0);
+}
+
+void ObservationLabels::walkRays(const std::vector<MeasuredRay>& rays,
+                                 const LabelingOptions& options, bool fast) {
   if (fast) {
     keepFirstBackWalks();
     flushSegments(freeSegments_, kFree, false);
@@ -245,51 +280,55 @@ void ObservationLabels::label(const std::vector<MeasuredRay>& rays, const Labeli
       mark(indexOf(k), kOccupied);
     }
     flushSegments(occSegments_, kOccupied, true);
-  } else {
-    // the order of the vector path: whole free parts, back walks (ray order), occupied parts
-    for (const int pass : {0, 1, 2}) {
-      auto walk = [this, pass](const Vec3f& from, const Vec3f& to, std::uint8_t label,
-                               bool includeEnd, bool back) {
-        if (pass == 0 && label == kFree && !back) traverse(from, to, label, includeEnd);
-        if (pass == 1 && back) traverseBack(to, from);
-        if (pass == 2 && label == kOccupied) traverse(from, to, label, includeEnd);
-      };
-      for (const auto& r : rays) segments(r, split(r, options.occupiedSigmas, res_), walk);
-      if (pass == 1)
-        for (const std::size_t i : backStarts_) mark(i, kOccupied);
-    }
-  }
-
-  counts_.backWalks = backStarts_.size();
-  const int bx = n_[0] / kBlock, by = n_[1] / kBlock, bz = n_[2] / kBlock;
-  dirty_.assign(static_cast<std::size_t>(bx) * by * bz, 0);
-  if (marks_) {  // the labels are final: note the blocks holding labels and count them
-    constexpr std::uint64_t ones = 0x0101010101010101ull;
-    std::size_t nFree = 0, nOcc = 0;
-    const std::uint8_t* const in = labels_.data();
-    for (int z = 0; z < n_[2]; ++z)
-      for (int y = 0; y < n_[1]; ++y) {
-        const std::size_t row = (static_cast<std::size_t>(z) * n_[1] + y) * n_[0];
-        std::uint8_t* dirty =
-            dirty_.data() + (static_cast<std::size_t>(z / kBlock) * by + y / kBlock) * bx;
-        for (int b = 0; b < bx; ++b) {
-          std::uint64_t w;
-          std::memcpy(&w, in + row + static_cast<std::size_t>(b) * kBlock, 8);
-          if (w == 0) continue;
-          dirty[b] = 1;
-          // bytes are 0, kFree = 1 or kOccupied = 2: the byte sums by one multiply each
-          nFree += static_cast<std::size_t>(((w & ones) * ones) >> 56);
-          nOcc += static_cast<std::size_t>((((w >> 1) & ones) * ones) >> 56);
-        }
-      }
-    counts_.freeVoxels = nFree;
-    counts_.occupiedVoxels = nOcc;
     return;
   }
+  // the order of the vector path: whole free parts, back walks (ray order), occupied parts
+  const bool backWalks = backStop_ > 0;
+  for (const int pass : {0, 1, 2}) {
+    auto walk = [this, pass](const Vec3f& from, const Vec3f& to, std::uint8_t label,
+                             bool includeEnd, bool back) {
+      if (pass == 0 && label == kFree && !back) traverse(from, to, label, includeEnd);
+      if (pass == 1 && back) traverseBack(to, from);
+      if (pass == 2 && label == kOccupied) traverse(from, to, label, includeEnd);
+    };
+    for (const auto& r : rays)
+      forEachSegment(r, split(r, options.occupiedSigmas, res_), backWalks, walk);
+    if (pass == 1)
+      for (const std::size_t i : backStarts_) mark(i, kOccupied);
+  }
+}
 
+void ObservationLabels::countMarkedLabels() {
+  // the labels are final: note the blocks holding labels and count them
+  const int bx = n_[0] / kBlock, by = n_[1] / kBlock, bz = n_[2] / kBlock;
+  dirty_.assign(static_cast<std::size_t>(bx) * by * bz, 0);
+  constexpr std::uint64_t ones = 0x0101010101010101ull;
+  std::size_t nFree = 0, nOcc = 0;
+  const std::uint8_t* const in = labels_.data();
+  for (int z = 0; z < n_[2]; ++z)
+    for (int y = 0; y < n_[1]; ++y) {
+      const std::size_t row = (static_cast<std::size_t>(z) * n_[1] + y) * n_[0];
+      std::uint8_t* dirty =
+          dirty_.data() + (static_cast<std::size_t>(z / kBlock) * by + y / kBlock) * bx;
+      for (int b = 0; b < bx; ++b) {
+        std::uint64_t w;
+        std::memcpy(&w, in + row + static_cast<std::size_t>(b) * kBlock, 8);
+        if (w == 0) continue;
+        dirty[b] = 1;
+        // bytes are 0, kFree = 1 or kOccupied = 2: the byte sums by one multiply each
+        nFree += static_cast<std::size_t>(((w & ones) * ones) >> 56);
+        nOcc += static_cast<std::size_t>((((w >> 1) & ones) * ones) >> 56);
+      }
+    }
+  counts_.freeVoxels = nFree;
+  counts_.occupiedVoxels = nOcc;
+}
+
+void ObservationLabels::labelsFromCounts(double f) {
   // labels from the counts (the occupied_fraction rule) by a table of every count pair, 8 voxels
   // at a time, noting the blocks holding labels
-  const double f = options.occupiedFraction;
+  const int bx = n_[0] / kBlock, by = n_[1] / kBlock, bz = n_[2] / kBlock;
+  dirty_.assign(static_cast<std::size_t>(bx) * by * bz, 0);
   if (f != ruleFraction_) {
     rule_.resize(1u << 16);
     for (unsigned occ = 0; occ < 256; ++occ)

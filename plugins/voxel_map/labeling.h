@@ -173,6 +173,18 @@ class ObservationLabels {
   void flushSegments(Segments& segments, std::uint8_t label, bool includeEnd, bool back = false);
   void setupAndWalk(const Segments& segments, std::size_t begin, std::size_t end,
                     std::uint8_t label, bool includeEnd, bool back);
+  /// The stages of label(): the rays' bounding box (and, in the vector path, their segments
+  /// queued); the scratch box over it; every walk; the labels of the box and their counts.
+  struct Bounds;
+  Bounds collectRays(const std::vector<MeasuredRay>& rays, const LabelingOptions& options,
+                     bool fast);
+  void allocateBox(const Bounds& bounds, const LabelingOptions& options, bool fast,
+                   std::size_t maxScratchVoxels);
+  void walkRays(const std::vector<MeasuredRay>& rays, const LabelingOptions& options, bool fast);
+  void countMarkedLabels();
+  void labelsFromCounts(double occupiedFraction);
+  /// Queue one segment of the vector path (back walks from the point towards the sensor).
+  void queueSegment(const Vec3f& from, const Vec3f& to, std::uint8_t label, bool back);
   std::size_t indexOf(const std::int32_t k[3]) const {
     return (static_cast<std::size_t>(k[2] - k0_[2]) * n_[1] + (k[1] - k0_[1])) * n_[0] +
            (k[0] - k0_[0]);

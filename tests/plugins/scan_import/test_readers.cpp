@@ -407,6 +407,26 @@ TEST(PlyFormat, RoundTripAsciiAndBinary) {
   EXPECT_FLOAT_EQ(c.points[1].z, 6.f);
 }
 
+// An element before the vertices with more scalar properties than the vertex has: its values
+// are read and dropped (they were once stored at the vertex's property indices, past the end of
+// the vertex's values: a heap overflow that ASan reports).
+TEST(PlyFormat, AWiderElementBeforeTheVerticesIsSkipped) {
+  const std::string dir = scan_test::scratch("ply-wide");
+  std::string s = "ply\nformat binary_little_endian 1.0\nelement camera 1\n";
+  for (int i = 0; i < 12; ++i) s += "property double c" + std::to_string(i) + "\n";
+  s += "element vertex 1\nproperty float x\nproperty float y\nproperty float z\nend_header\n";
+  for (int i = 0; i < 12; ++i) {
+    const double v = 100.0 + i;
+    s.append(reinterpret_cast<const char*>(&v), sizeof v);
+  }
+  for (float v : {1.f, 2.f, 3.f}) scan_test::put(s, v);
+  scan_test::writeBytes(dir + "/wide.ply", s);
+  const auto c = readPly(dir + "/wide.ply", {});
+  ASSERT_EQ(c.points.size(), 1u);
+  EXPECT_FLOAT_EQ(c.points[0].x, 1.f);
+  EXPECT_FLOAT_EQ(c.points[0].z, 3.f);
+}
+
 TEST(PlyFormat, TruncatedAndMalformed) {
   const std::string dir = scan_test::scratch("ply-bad");
   const auto pts = scan_test::samplePoints(50);
