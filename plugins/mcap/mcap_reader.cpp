@@ -85,12 +85,17 @@ std::string McapReader::header(std::uint64_t offset, Record& r) const {
 }
 
 std::vector<std::uint8_t> McapReader::content(const Record& r) const {
+  std::vector<std::uint8_t> out;
+  readContent(r, out);
+  return out;
+}
+
+void McapReader::readContent(const Record& r, std::vector<std::uint8_t>& out) const {
   if (r.length > kMaxRecordBytes)
     fail("the record at " + at(r.offset) + " holds " + std::to_string(r.length) +
          " bytes (more than 2 GiB)");
-  std::vector<std::uint8_t> out(static_cast<std::size_t>(r.length));
+  out.resize(static_cast<std::size_t>(r.length));
   input_->read(r.offset + 9, out.size(), out.data());
-  return out;
 }
 
 std::string McapReader::onSchema(Fields& f) {
@@ -226,8 +231,8 @@ void McapReader::loadChunk(const Record& r) {
   ++stats_.chunks;
   chunkOffset_ = r.offset;
   chunkPos_ = 0;
-  const auto c = content(r);
-  Fields f(c.data(), c.size());
+  readContent(r, chunkRecord_);
+  Fields f(chunkRecord_.data(), chunkRecord_.size());
   std::uint64_t uncompressed;
   std::uint32_t crc;
   std::string compression;
@@ -251,30 +256,32 @@ void McapReader::loadChunk(const Record& r) {
        uncompressed > kMaxCompressionRatio * records.second + (16u << 20)))
     fail("the chunk at " + at(r.offset) + " declares " + std::to_string(uncompressed) +
          " uncompressed bytes for " + std::to_string(records.second) + " stored ones");
-  const std::string error = rosmsg::decompress(*codec, records.first, records.second,
-                                               static_cast<std::size_t>(uncompressed), chunk_);
+  // An uncompressed chunk's records are read where they are, in chunkRecord_.
+  const std::string error =
+      rosmsg::chunkRecords(*codec, records.first, records.second,
+                           static_cast<std::size_t>(uncompressed), chunk_, records_);
   if (!error.empty()) fail("the chunk at " + at(r.offset) + " (" + compression + "): " + error);
-  if (crc != 0 && crcOf(chunk_.data(), chunk_.size()) != crc)
+  if (crc != 0 && crcOf(records_.data, records_.size) != crc)
     fail("the chunk at " + at(r.offset) + ": its records do not match their CRC");
   inChunk_ = true;
 }
 
 bool McapReader::next(rosmsg::RawMessage& m) {
   for (;;) {
-    const std::vector<std::uint8_t>* buf = nullptr;
+    const std::uint8_t* buf = nullptr;
     std::size_t pos = 0, limit = 0;
     Record r;
     if (inChunk_) {
-      if (chunkPos_ >= chunk_.size()) {
+      if (chunkPos_ >= records_.size) {
         inChunk_ = false;
         continue;
       }
-      buf = &chunk_;
+      buf = records_.data;
       pos = chunkPos_;
-      limit = chunk_.size();
+      limit = records_.size;
       if (limit - pos < 9) fail("the chunk at " + at(chunkOffset_) + ": a record is cut off");
-      r.op = chunk_[pos];
-      std::memcpy(&r.length, chunk_.data() + pos + 1, 8);
+      r.op = buf[pos];
+      std::memcpy(&r.length, buf + pos + 1, 8);
       if (r.length > limit - pos - 9)
         fail("the chunk at " + at(chunkOffset_) + ": a record of " + std::to_string(r.length) +
              " bytes at chunk byte " + std::to_string(pos) + " overruns it");
@@ -307,11 +314,11 @@ bool McapReader::next(rosmsg::RawMessage& m) {
         ++stats_.skippedRecords;
         continue;
       }
-      single_ = content(r);
-      buf = &single_;
+      readContent(r, single_);
+      buf = single_.data();
       pos = 0;
     }
-    const std::uint8_t* body = buf->data() + pos + (inChunk_ ? 9 : 0);
+    const std::uint8_t* body = buf + pos + (inChunk_ ? 9 : 0);
     const auto size = static_cast<std::size_t>(r.length);
     Fields f(body, size);
     const std::string where =

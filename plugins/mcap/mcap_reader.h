@@ -81,6 +81,8 @@ class McapReader : public rosmsg::MessageSource {
   /// Reads the record header at `offset`; "" or what is wrong.
   std::string header(std::uint64_t offset, Record& r) const;
   std::vector<std::uint8_t> content(const Record& r) const;
+  /// The record's content into `out` (a buffer kept from record to record).
+  void readContent(const Record& r, std::vector<std::uint8_t>& out) const;
   void readSummary();
   /// Registers a schema or channel record; "" or what is wrong.
   std::string onSchema(Fields& f);
@@ -99,7 +101,9 @@ class McapReader : public rosmsg::MessageSource {
   std::string summaryProblem_ = "none";
   std::optional<std::pair<double, double>> span_;  // statistics' message start and end
   std::uint64_t pos_ = 0;
-  std::vector<std::uint8_t> chunk_, single_;
+  // The chunk record being read; its records decompressed (chunk_) or in it (records_ views them).
+  std::vector<std::uint8_t> chunkRecord_, chunk_, single_;
+  rosmsg::BytesView records_;
   std::size_t chunkPos_ = 0;
   std::uint64_t chunkOffset_ = 0;
   bool inChunk_ = false, done_ = false;

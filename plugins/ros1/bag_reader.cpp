@@ -29,22 +29,22 @@ struct InnerRecord {
   const std::uint8_t* data = nullptr;
   std::size_t size = 0, end = 0;
 };
-std::string parseInner(const std::vector<std::uint8_t>& buf, std::size_t pos, InnerRecord& r) {
-  const std::size_t left = buf.size() - pos;
+std::string parseInner(const rosmsg::BytesView& buf, std::size_t pos, InnerRecord& r) {
+  const std::size_t left = buf.size - pos;
   std::uint32_t hl, dl;
   if (left < 4) return "a record is cut off at chunk byte " + std::to_string(pos);
-  std::memcpy(&hl, buf.data() + pos, 4);
+  std::memcpy(&hl, buf.data + pos, 4);
   if (hl > left - 4 || left - 4 - hl < 4)
     return "a record header of " + std::to_string(hl) + " bytes at chunk byte " +
            std::to_string(pos) + " overruns the chunk";
-  if (std::string e = r.header.parse(buf.data() + pos + 4, hl); !e.empty())
+  if (std::string e = r.header.parse(buf.data + pos + 4, hl); !e.empty())
     return e + " (record at chunk byte " + std::to_string(pos) + ")";
-  std::memcpy(&dl, buf.data() + pos + 4 + hl, 4);
+  std::memcpy(&dl, buf.data + pos + 4 + hl, 4);
   const std::size_t dataAt = pos + 8 + hl;
-  if (dl > buf.size() - dataAt)
+  if (dl > buf.size - dataAt)
     return "a record of " + std::to_string(dl) + " data bytes at chunk byte " +
            std::to_string(pos) + " overruns the chunk";
-  r.data = buf.data() + dataAt;
+  r.data = buf.data + dataAt;
   r.size = dl;
   r.end = dataAt + dl;
   return "";
@@ -239,8 +239,9 @@ void BagReader::loadChunk(const Record& r) {
          " uncompressed bytes for " + std::to_string(available) + " stored ones");
   compressed_.resize(available);
   input_->read(r.dataOffset, compressed_.size(), compressed_.data());
-  chunkError_ =
-      rosmsg::decompress(*compression, compressed_.data(), compressed_.size(), *size, chunk_);
+  // An uncompressed chunk's records are read where they are, in compressed_.
+  chunkError_ = rosmsg::chunkRecords(*compression, compressed_.data(), compressed_.size(), *size,
+                                     chunk_, records_);
   if (available < r.dataSize)
     chunkError_ = "the file ends at " + at(size_) + ", " + std::to_string(r.dataSize - available) +
                   " bytes into the chunk's " + std::to_string(r.dataSize) + " bytes" +
@@ -251,9 +252,9 @@ void BagReader::loadChunk(const Record& r) {
 bool BagReader::next(rosmsg::RawMessage& m) {
   for (;;) {
     if (inChunk_) {
-      if (chunkPos_ < chunk_.size()) {
+      if (chunkPos_ < records_.size) {
         InnerRecord r;
-        if (std::string e = parseInner(chunk_, chunkPos_, r); !e.empty())
+        if (std::string e = parseInner(records_, chunkPos_, r); !e.empty())
           fail("the chunk at " + at(chunkOffset_) + ": " + (chunkError_.empty() ? e : chunkError_));
         chunkPos_ = r.end;
         const auto op = r.header.u8("op");
@@ -344,7 +345,7 @@ double BagReader::progress() const {
   if (size_ == 0) return 1.0;
   const double at =
       inChunk_ ? static_cast<double>(chunkOffset_) + static_cast<double>(chunkPos_) /
-                                                         std::max<double>(1, chunk_.size()) *
+                                                         std::max<double>(1, records_.size) *
                                                          static_cast<double>(pos_ - chunkOffset_)
                : static_cast<double>(pos_);
   return std::clamp(at / static_cast<double>(dataEnd_ > 0 ? dataEnd_ : size_), 0.0, 1.0);

@@ -91,7 +91,8 @@ class BagReader : public rosmsg::MessageSource {
   std::string indexProblem_;
   std::uint64_t pos_ = 0;  // next top-level record
   // The chunk being handed out.
-  std::vector<std::uint8_t> compressed_, chunk_, single_;
+  std::vector<std::uint8_t> compressed_, chunk_, single_;  // chunk_: decompressed chunks
+  rosmsg::BytesView records_;  // the chunk's records (in compressed_ or chunk_)
   std::size_t chunkPos_ = 0;
   std::uint64_t chunkOffset_ = 0;
   std::string chunkError_;  // damage found while decompressing, raised after its records

@@ -22,6 +22,24 @@ DecodeInfo decode(Encoding encoding, const std::uint8_t* data, std::size_t size,
   return info;
 }
 
+DecodeInfo decodeInPlace(Encoding encoding, const std::uint8_t* data, std::size_t size,
+                         PointCloud2& out, BytesView& points) {
+  out = PointCloud2{};
+  points = BytesView{};
+  layout::PointCloud2InPlace m{out, points};
+  DecodeInfo info;
+  if (encoding == Encoding::Ros1) {
+    Ros1Reader r(data, size);
+    layout::message(r, m);
+    info.trailingBytes = r.remaining();
+  } else {
+    CdrReader r(data, size);
+    layout::message(r, m);
+    info.trailingBytes = r.remaining();
+  }
+  return info;
+}
+
 template <class T>
 std::vector<std::uint8_t> encode(Encoding encoding, const T& message) {
   std::vector<std::uint8_t> out;

@@ -189,17 +189,37 @@ const char* compressionName(ChunkCompression c) {
   return "";
 }
 
+namespace {
+/// Of a stored (uncompressed) chunk: the bytes that are records, and "" or what is wrong.
+std::string storedSize(std::size_t inSize, std::size_t expectedSize, std::size_t& usable) {
+  usable = std::min(inSize, expectedSize);
+  if (inSize == expectedSize) return "";
+  return "holds " + std::to_string(inSize) + " bytes instead of the " +
+         std::to_string(expectedSize) + " the container declares";
+}
+}  // namespace
+
+std::string chunkRecords(ChunkCompression c, const std::uint8_t* in, std::size_t inSize,
+                         std::size_t expectedSize, std::vector<std::uint8_t>& buffer,
+                         BytesView& records) {
+  if (c == ChunkCompression::None) {
+    std::string error = storedSize(inSize, expectedSize, records.size);
+    records.data = in;
+    return error;
+  }
+  std::string error = decompress(c, in, inSize, expectedSize, buffer);
+  records = {buffer.data(), buffer.size()};
+  return error;
+}
+
 std::string decompress(ChunkCompression c, const std::uint8_t* in, std::size_t inSize,
                        std::size_t expectedSize, std::vector<std::uint8_t>& out) {
   std::string error;
   std::size_t produced = 0;
   if (c == ChunkCompression::None) {
-    produced = std::min(inSize, expectedSize);
+    error = storedSize(inSize, expectedSize, produced);
     out.resize(produced);
     if (produced) std::memcpy(out.data(), in, produced);
-    if (inSize != expectedSize)
-      error = "holds " + std::to_string(inSize) + " bytes instead of the " +
-              std::to_string(expectedSize) + " the container declares";
     return error;
   }
   out.resize(expectedSize + 1);

@@ -3,6 +3,7 @@
 // const message accordingly. Order and types follow the ROS message definitions.
 #pragma once
 
+#include <strata/rosmsg/codec.h>
 #include <strata/rosmsg/messages.h>
 
 #include <cstddef>
@@ -70,6 +71,31 @@ void poseWithCovariance(Io& io, M& p) {
   io.fixed(p.covariance);
 }
 
+/// sensor_msgs/PointCloud2, its point bytes handled by `data()` (copied or viewed).
+template <class Io, class M, class Data>
+void pointCloud2(Io& io, M& m, Data&& data) {
+  header(io, m.header);
+  io.value(m.height);
+  io.value(m.width);
+  structs(io, m.fields, 13, [&](auto& f) {
+    io.text(f.name);
+    io.value(f.offset);
+    io.value(f.datatype);
+    io.value(f.count);
+  });
+  io.value(m.isBigendian);
+  io.value(m.pointStep);
+  io.value(m.rowStep);
+  data();
+  io.value(m.isDense);
+}
+
+/// A PointCloud2 being decoded without copying its point bytes (codec.h's decodeInPlace).
+struct PointCloud2InPlace {
+  PointCloud2& cloud;
+  BytesView& points;
+};
+
 template <class Io, class M>
 void message(Io& io, M& m) {
   using T = std::remove_const_t<M>;
@@ -85,20 +111,9 @@ void message(Io& io, M& m) {
     io.numbers(m.ranges);
     io.numbers(m.intensities);
   } else if constexpr (std::is_same_v<T, PointCloud2>) {
-    header(io, m.header);
-    io.value(m.height);
-    io.value(m.width);
-    structs(io, m.fields, 13, [&](auto& f) {
-      io.text(f.name);
-      io.value(f.offset);
-      io.value(f.datatype);
-      io.value(f.count);
-    });
-    io.value(m.isBigendian);
-    io.value(m.pointStep);
-    io.value(m.rowStep);
-    io.numbers(m.data);
-    io.value(m.isDense);
+    pointCloud2(io, m, [&] { io.numbers(m.data); });
+  } else if constexpr (std::is_same_v<T, PointCloud2InPlace>) {
+    pointCloud2(io, m.cloud, [&] { io.bytesInPlace(m.points.data, m.points.size); });
   } else if constexpr (std::is_same_v<T, Imu>) {
     header(io, m.header);
     quaternion(io, m.orientation);

@@ -1,6 +1,8 @@
 #include <strata/rosmsg/conversions.h>
 #include <strata/rosmsg/pointcloud.h>
 
+#include "cloud_points.h"
+
 #include <mrpt/maps/CColouredPointsMap.h>
 #include <mrpt/maps/CPointsMapXYZI.h>
 #include <mrpt/maps/CSimplePointsMap.h>
@@ -14,17 +16,7 @@ namespace strata::rosmsg {
 
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
-constexpr std::size_t kMaxRings = 1024;
-// Largest time of a rotating scan's point from its cloud's stamp, s (a day).
-constexpr double kMaxPointTimeOffset = 86400;
 constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
-
-double wrapAngle(double a) {  // to (-pi, pi], for |a| < 3 pi (differences of two angles)
-  if (a > kPi) return a - 2 * kPi;
-  if (a <= -kPi) return a + 2 * kPi;
-  return a;
-}
 
 bool hostIsBigEndian() {
   const std::uint16_t one = 1;
@@ -46,23 +38,6 @@ T loadAs(const std::uint8_t* p, bool swap) {
   return v;
 }
 
-/// The x, y, z fields, or a ConversionError naming what is missing.
-struct Xyz {
-  FieldRef x, y, z;
-};
-Xyz xyzOf(const CloudLayout& layout) {
-  auto x = layout.field("x"), y = layout.field("y"), z = layout.field("z");
-  if (!x || !y || !z) throw ConversionError("a point cloud without x, y and z fields");
-  return {*x, *y, *z};
-}
-
-/// A point's time field value `v` as seconds after the header stamp.
-double pointTime(double v, std::uint8_t datatype, double stamp) {
-  if (datatype == PointField::Float32 || datatype == PointField::Float64)
-    return std::fabs(v) > 1e8 ? v - stamp : v;
-  return v * 1e-9;  // integer fields: nanoseconds (Ouster `t`, Livox `offset_time`)
-}
-
 void appendField(PointCloud2& c, const char* name, std::uint8_t type) {
   c.fields.push_back({name, c.pointStep, type, 1});
   c.pointStep += static_cast<std::uint32_t>(pointFieldSize(type));
@@ -75,7 +50,10 @@ void put(std::uint8_t* p, const PointField& f, float v) { std::memcpy(p + f.offs
 // Layout ------------------------------------------------------------------------------------
 
 CloudLayout::CloudLayout(const PointCloud2& cloud)
-    : cloud_(cloud), rows_(cloud.height), cols_(cloud.width) {
+    : CloudLayout(cloud, cloud.data.data(), cloud.data.size()) {}
+
+CloudLayout::CloudLayout(const PointCloud2& cloud, const std::uint8_t* data, std::size_t dataSize)
+    : cloud_(cloud), data_(data), rows_(cloud.height), cols_(cloud.width) {
   swap_ = cloud.isBigendian != hostIsBigEndian();
   for (const auto& f : cloud.fields) {
     const std::size_t size = pointFieldSize(f.datatype);
@@ -94,10 +72,10 @@ CloudLayout::CloudLayout(const PointCloud2& cloud)
                           std::to_string(cols_) + " points of " + std::to_string(cloud.pointStep) +
                           " bytes");
   const std::uint64_t needed = static_cast<std::uint64_t>(rows_ - 1) * cloud.rowStep + rowBytes;
-  if (needed > cloud.data.size())
+  if (needed > dataSize)
     throw ConversionError("a cloud of " + std::to_string(rows_) + " x " + std::to_string(cols_) +
                           " points needs " + std::to_string(needed) + " bytes of data, it has " +
-                          std::to_string(cloud.data.size()));
+                          std::to_string(dataSize));
 }
 
 std::optional<FieldRef> CloudLayout::field(const std::string& name) const {
@@ -146,13 +124,12 @@ FieldReader CloudLayout::reader(const FieldRef& f) const {
 }
 
 const std::uint8_t* CloudLayout::point(std::size_t row, std::size_t col) const {
-  return cloud_.data.data() + row * static_cast<std::size_t>(cloud_.rowStep) +
+  return data_ + row * static_cast<std::size_t>(cloud_.rowStep) +
          col * static_cast<std::size_t>(cloud_.pointStep);
 }
 
 double CloudLayout::read(const FieldRef& f, std::size_t row, std::size_t col) const {
-  const std::uint8_t* p = cloud_.data.data() + row * static_cast<std::size_t>(cloud_.rowStep) +
-                          col * static_cast<std::size_t>(cloud_.pointStep) + f.offset;
+  const std::uint8_t* p = point(row, col) + f.offset;
   switch (f.datatype) {
     case PointField::Int8:
       return loadAs<std::int8_t>(p, false);
@@ -171,283 +148,6 @@ double CloudLayout::read(const FieldRef& f, std::size_t row, std::size_t col) co
     default:
       return loadAs<double>(p, swap_);
   }
-}
-
-bool isRotatingScan(const CloudLayout& layout, const CloudOptions& options) {
-  return !options.ringField.empty() && layout.field("x") && layout.field("y") &&
-         layout.field("z") && layout.field(options.ringField) &&
-         layout.firstField(options.timeFields);
-}
-
-// Reading ------------------------------------------------------------------------------------
-
-void toPointCloud(const PointCloud2& cloud, const CloudLayout& layout,
-                  const mrpt::poses::CPose3D& frameOnRobot, const std::string& label,
-                  const CloudOptions& options, mrpt::obs::CObservationPointCloud& out,
-                  CloudInfo& info) {
-  const Xyz f = xyzOf(layout);
-  const auto intensity = layout.field(options.intensityField);
-  info = CloudInfo{};
-  info.points = layout.size();
-  mrpt::maps::CPointsMap::Ptr map;
-  std::shared_ptr<mrpt::maps::CPointsMapXYZI> xyzi;
-  if (intensity)
-    map = xyzi = std::make_shared<mrpt::maps::CPointsMapXYZI>();
-  else
-    map = std::make_shared<mrpt::maps::CSimplePointsMap>();
-  map->reserve(layout.size());
-  for (std::size_t r = 0; r < layout.rows(); ++r)
-    for (std::size_t c = 0; c < layout.cols(); ++c) {
-      const double x = layout.read(f.x, r, c), y = layout.read(f.y, r, c),
-                   z = layout.read(f.z, r, c);
-      if (!std::isfinite(x) || !std::isfinite(y) || !std::isfinite(z)) {
-        ++info.invalidPoints;
-        continue;
-      }
-      map->insertPointFast(static_cast<float>(x), static_cast<float>(y), static_cast<float>(z));
-      if (xyzi)
-        xyzi->setPointIntensity(map->size() - 1, static_cast<float>(layout.read(*intensity, r, c)));
-    }
-  out.sensorLabel = label;
-  out.timestamp = toMrptTime(cloud.header.stamp);
-  out.sensorPose = frameOnRobot;
-  out.pointcloud = map;
-}
-
-namespace {
-
-struct Return {
-  std::uint32_t row, col;  // image cell (col filled in later for unorganised clouds)
-  std::uint32_t point;     // index in the cloud (row-major)
-  double range, azimuth, time;
-};
-
-/// Least-squares azimuth of column 0 and step, from each organised column's mean direction.
-std::pair<double, double> fitColumns(const std::vector<double>& sx, const std::vector<double>& sy) {
-  const std::size_t cols = sx.size();
-  double sumC = 0, sumA = 0, sumCC = 0, sumCA = 0, prev = 0;
-  std::size_t used = 0;
-  bool first = true;
-  for (std::size_t c = 0; c < cols; ++c) {
-    if (sx[c] == 0 && sy[c] == 0) continue;
-    double a = std::atan2(sy[c], sx[c]);
-    if (!first) a = prev + wrapAngle(a - prev);
-    first = false;
-    prev = a;
-    const double cc = static_cast<double>(c);
-    sumC += cc, sumA += a, sumCC += cc * cc, sumCA += cc * a;
-    ++used;
-  }
-  if (used == 0) return {-kPi, 0.0};
-  const double m = static_cast<double>(used);
-  const double den = m * sumCC - sumC * sumC;
-  if (used < 2 || std::fabs(den) < 1e-12) return {sumA / m, 0.0};
-  const double step = (m * sumCA - sumC * sumA) / den;
-  return {(sumA - step * sumC) / m, step};
-}
-
-/// Columns of an unorganised cloud (file comment): the firing step is the median azimuth advance
-/// between consecutive returns of a ring in time order; a return's column is its azimuth past
-/// the first firing's, in the turning direction, in steps. Time only tells which turn a return
-/// belongs to where a sweep overlaps its start, so gaps (rings that see the sky for half a turn)
-/// cannot shift columns.
-void organiseByAzimuth(std::vector<Return>& returns, std::size_t rings, double& start, double& step,
-                       std::size_t& cols) {
-  std::vector<std::vector<std::size_t>> byRing(rings);
-  for (std::size_t i = 0; i < returns.size(); ++i) byRing[returns[i].row].push_back(i);
-  const auto byTime = [&](std::size_t a, std::size_t b) {
-    return returns[a].time < returns[b].time;
-  };
-  std::vector<double> advances;
-  advances.reserve(returns.size());
-  for (auto& ring : byRing) {
-    if (!std::is_sorted(ring.begin(), ring.end(), byTime))
-      std::stable_sort(ring.begin(), ring.end(), byTime);
-    for (std::size_t k = 1; k < ring.size(); ++k)
-      advances.push_back(wrapAngle(returns[ring[k]].azimuth - returns[ring[k - 1]].azimuth));
-  }
-  if (advances.empty()) {
-    for (auto& p : returns) p.col = 0;
-    start = returns.empty() ? -kPi : returns.front().azimuth, step = 0, cols = 1;
-    return;
-  }
-  std::nth_element(advances.begin(), advances.begin() + advances.size() / 2, advances.end());
-  step = advances[advances.size() / 2];
-  if (!(std::fabs(step) > 1e-9))
-    throw ConversionError("a rotating scan whose returns do not advance in azimuth");
-  const auto [first, last] =
-      std::minmax_element(returns.begin(), returns.end(),
-                          [](const Return& a, const Return& b) { return a.time < b.time; });
-  const double az0 = first->azimuth, t0 = first->time, sweep = last->time - first->time;
-  const double turn = step > 0 ? 1.0 : -1.0;
-  long long lo = std::numeric_limits<long long>::max(), hi = std::numeric_limits<long long>::min();
-  std::vector<long long> column(returns.size());
-  std::vector<double> past(returns.size());  // azimuth past the first firing's
-  for (std::size_t i = 0; i < returns.size(); ++i) {
-    const Return& p = returns[i];
-    double u = turn * (p.azimuth - az0);  // in (-2 pi, 2 pi)
-    if (u < 0) u += 2 * kPi;
-    const double when = sweep > 0 ? (p.time - t0) / sweep : 0.5;
-    if (when > 0.75 && u < 0.5 * kPi) u += 2 * kPi;  // past a full turn
-    if (when < 0.25 && u > 1.5 * kPi) u -= 2 * kPi;  // just before the first firing
-    column[i] = std::llround(u / std::fabs(step));
-    past[i] = u;
-    lo = std::min(lo, column[i]);
-    hi = std::max(hi, column[i]);
-  }
-  const long long span = hi - lo + 1;
-  if (span > 65535 || static_cast<std::size_t>(span) > 4 * returns.size() + 16)
-    throw ConversionError("a rotating scan that spans " + std::to_string(span) + " firings of " +
-                          std::to_string(step) + " rad for " + std::to_string(returns.size()) +
-                          " returns");
-  // The columns' azimuths fitted on every return (one return's azimuth is only as precise as a
-  // float): past = a + b * column.
-  double sc = 0, su = 0, scc = 0, scu = 0;
-  for (std::size_t i = 0; i < returns.size(); ++i) {
-    const double c = static_cast<double>(column[i] - lo);
-    returns[i].col = static_cast<std::uint32_t>(column[i] - lo);
-    sc += c, su += past[i], scc += c * c, scu += c * past[i];
-  }
-  const double n = static_cast<double>(returns.size()), den = n * scc - sc * sc;
-  const double b = den > 0 ? (n * scu - sc * su) / den : std::fabs(step);
-  const double a = (su - b * sc) / n;
-  start = az0 + turn * a;
-  step = turn * b;
-  cols = static_cast<std::size_t>(span);
-}
-
-}  // namespace
-
-void toRotatingScan(const PointCloud2& cloud, const CloudLayout& layout,
-                    const mrpt::poses::CPose3D& frameOnRobot, const std::string& label,
-                    const CloudOptions& options, mrpt::obs::CObservationRotatingScan& out,
-                    CloudInfo& info) {
-  const Xyz f = xyzOf(layout);
-  const auto ring = layout.field(options.ringField);
-  const auto time = layout.firstField(options.timeFields);
-  if (!ring || !time)
-    throw ConversionError("a point cloud without the ring field '" + options.ringField +
-                          "' and a time field");
-  const auto intensity = layout.field(options.intensityField);
-  info = CloudInfo{};
-  info.rotating = true;
-  info.points = layout.size();
-  info.timeField = time->first;
-  const double stamp = toSeconds(cloud.header.stamp);
-  const double unit = options.rangeResolution;
-
-  // Rings of every point (no-return points of organised clouds keep their ring).
-  const bool organised = layout.rows() > 1;
-  std::size_t rings = options.ringCount;
-  std::vector<Return> returns;
-  returns.reserve(layout.size());
-  std::vector<double> sinSum(kMaxRings, 0.0), dirX(organised ? layout.cols() : 0, 0.0),
-      dirY(dirX.size(), 0.0);
-  std::vector<std::size_t> ringReturns(kMaxRings, 0);
-  double tMin = std::numeric_limits<double>::infinity(), tMax = -tMin;
-  const FieldReader rx = layout.reader(f.x), ry = layout.reader(f.y), rz = layout.reader(f.z),
-                    rr = layout.reader(*ring), rt = layout.reader(time->second);
-  for (std::size_t r = 0; r < layout.rows(); ++r)
-    for (std::size_t c = 0; c < layout.cols(); ++c) {
-      const std::uint8_t* pt = layout.point(r, c);
-      const double rv = rr(pt);
-      if (!(rv >= 0) || rv >= static_cast<double>(kMaxRings))
-        throw ConversionError("point " + std::to_string(r * layout.cols() + c) +
-                              " has the ring value " + std::to_string(rv) + " (0.." +
-                              std::to_string(kMaxRings - 1) + " expected)");
-      const auto row = static_cast<std::size_t>(rv + 0.5);
-      if (options.ringCount == 0) rings = std::max(rings, row + 1);
-      if (row >= rings)
-        throw ConversionError("ring " + std::to_string(row) + " is beyond the configured " +
-                              std::to_string(options.ringCount) + " rings");
-      // Times of no-return points count too: an organised cloud keeps its firing times.
-      const double t = pointTime(rt(pt), time->second.datatype, stamp);
-      // A sweep lasts a fraction of a second; an offset this far cannot be one, and shifting
-      // the stamp by it would overflow the clock's ticks (a fuzz_bag finding: -5e44 s).
-      if (std::isfinite(t) && std::abs(t) > kMaxPointTimeOffset)
-        throw ConversionError("point " + std::to_string(r * layout.cols() + c) + " has the time " +
-                              std::to_string(t) + " s from the cloud's stamp (within " +
-                              std::to_string(kMaxPointTimeOffset) + " s expected)");
-      if (std::isfinite(t)) tMin = std::min(tMin, t), tMax = std::max(tMax, t);
-      const double x = rx(pt), y = ry(pt), z = rz(pt);
-      const double d = std::sqrt(x * x + y * y + z * z);
-      if (!std::isfinite(d) || d <= 0) {
-        ++info.invalidPoints;
-        continue;
-      }
-      sinSum[row] += z / d;
-      ++ringReturns[row];
-      double azimuth = 0;
-      if (organised) {
-        const double rho = std::sqrt(x * x + y * y);
-        if (rho > 0) dirX[c] += x / rho, dirY[c] += y / rho;
-      } else {
-        // Single precision is plenty to bin a return (a firing step is 1e-3 rad or more).
-        azimuth = std::atan2(static_cast<float>(y), static_cast<float>(x));
-      }
-      returns.push_back({static_cast<std::uint32_t>(row), static_cast<std::uint32_t>(c),
-                         static_cast<std::uint32_t>(r * layout.cols() + c), d, azimuth,
-                         std::isfinite(t) ? t : 0.0});
-    }
-
-  double start = -kPi, step = 0;
-  std::size_t cols = layout.cols();
-  if (organised)
-    std::tie(start, step) = fitColumns(dirX, dirY);
-  else
-    organiseByAzimuth(returns, rings, start, step, cols);
-
-  out.sensorLabel = label;
-  out.timestamp = toMrptTime(cloud.header.stamp);
-  if (std::isfinite(tMin))
-    out.timestamp +=
-        std::chrono::duration_cast<mrpt::Clock::duration>(std::chrono::duration<double>(tMin));
-  out.originalReceivedTimestamp = out.timestamp;
-  out.sweepDuration = std::isfinite(tMin) ? tMax - tMin : 0.0;
-  out.sensorPose = frameOnRobot;
-  out.rowCount = static_cast<std::uint16_t>(rings);
-  out.columnCount = static_cast<std::uint16_t>(cols);
-  out.rangeResolution = unit;
-  out.startAzimuth = start;
-  out.azimuthSpan = step * static_cast<double>(cols > 0 ? cols - 1 : 0);
-  out.minRange = 0;
-  out.maxRange = options.maxRange > 0 ? options.maxRange : 65535.0 * unit;
-  out.lidarModel = "PointCloud2";
-  out.rangeImage.resize(rings, cols);
-  out.rangeImage.fill(0);
-  if (intensity) {
-    out.intensityImage.resize(rings, cols);
-    out.intensityImage.fill(0);
-  } else {
-    out.intensityImage.resize(0, 0);
-  }
-  const double inv = 1.0 / unit;
-  for (const auto& p : returns) {
-    const double units = p.range * inv + 0.5;
-    if (units >= 65535.5) {
-      ++info.beyondRange;
-      continue;
-    }
-    auto& cell = out.rangeImage(static_cast<int>(p.row), static_cast<int>(p.col));
-    if (cell != 0) {
-      ++info.sharedCells;
-      continue;
-    }
-    cell = static_cast<std::uint16_t>(std::max(1.0, units));
-    if (intensity) {
-      const double v = layout.read(*intensity, p.point / layout.cols(), p.point % layout.cols());
-      out.intensityImage(static_cast<int>(p.row), static_cast<int>(p.col)) =
-          static_cast<std::uint8_t>(std::clamp(std::lround(v), 0L, 255L));
-    }
-  }
-  info.rings = rings;
-  info.columns = cols;
-  info.ringElevations.resize(rings);
-  for (std::size_t r = 0; r < rings; ++r)
-    info.ringElevations[r] =
-        ringReturns[r]
-            ? std::asin(std::clamp(sinSum[r] / static_cast<double>(ringReturns[r]), -1.0, 1.0))
-            : std::numeric_limits<double>::quiet_NaN();
 }
 
 // Writing ------------------------------------------------------------------------------------
@@ -585,7 +285,7 @@ PointCloud2 returnsOnly(const PointCloud2& organised) {
   PointCloud2 c = organised;
   c.data.clear();
   const CloudLayout layout(organised);
-  const Xyz f = xyzOf(layout);
+  const cloud_points::Fields f = cloud_points::xyzFields(layout);
   std::size_t n = 0;
   for (std::size_t r = 0; r < layout.rows(); ++r)
     for (std::size_t col = 0; col < layout.cols(); ++col) {

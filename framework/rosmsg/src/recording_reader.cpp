@@ -237,20 +237,21 @@ void RecordingReader::ingest(const RawMessage& m) {
         break;
       }
       case MessageType::PointCloud2: {
-        info = decode(e, m.data, m.size, cloud_);
+        BytesView points;  // the cloud's points stay in the message (not copied)
+        info = decodeInPlace(e, m.data, m.size, cloud_, points);
         cloud_.header.stamp = stampOf(cloud_.header, m);
-        const CloudLayout layout(cloud_);
+        const CloudLayout layout(cloud_, points.data, points.size);
         CloudInfo ci;
         mrpt::obs::CObservation::Ptr obs;
         if (isRotatingScan(layout, options_.cloud)) {
           auto rs = mrpt::obs::CObservationRotatingScan::Create();
-          toRotatingScan(cloud_, layout, {}, r.label, options_.cloud, *rs, ci);
+          clouds_.toRotatingScan(cloud_, layout, {}, r.label, options_.cloud, *rs, ci);
           if (!stats_.ringElevations.count(r.label))
             stats_.ringElevations[r.label] = ci.ringElevations;
           obs = rs;
         } else {
           auto pc = mrpt::obs::CObservationPointCloud::Create();
-          toPointCloud(cloud_, layout, {}, r.label, options_.cloud, *pc, ci);
+          clouds_.toPointCloud(cloud_, layout, {}, r.label, options_.cloud, *pc, ci);
           obs = pc;
         }
         stats_.cloudInvalidPoints += ci.invalidPoints;

@@ -33,6 +33,18 @@ struct DecodeInfo {
 template <class T>
 DecodeInfo decode(Encoding encoding, const std::uint8_t* data, std::size_t size, T& out);
 
+/// Bytes viewed in a buffer (not copied): valid while that buffer is.
+struct BytesView {
+  const std::uint8_t* data = nullptr;
+  std::size_t size = 0;
+};
+
+/// Decode a sensor_msgs/PointCloud2 but its point bytes: `out.data` is left empty and `points`
+/// views them in `data` (a cloud's points are most of its message: this saves copying them).
+/// Throws WireError as decode() does.
+DecodeInfo decodeInPlace(Encoding encoding, const std::uint8_t* data, std::size_t size,
+                         PointCloud2& out, BytesView& points);
+
 /// Encode one message of type T.
 template <class T>
 std::vector<std::uint8_t> encode(Encoding encoding, const T& message);

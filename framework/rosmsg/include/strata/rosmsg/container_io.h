@@ -8,6 +8,8 @@
 /// decoded before it stay in the output, so a reader can hand out every record before damage.
 #pragma once
 
+#include <strata/rosmsg/codec.h>
+
 #include <cstddef>
 #include <cstdint>
 #include <cstdio>
@@ -44,5 +46,12 @@ const char* compressionName(ChunkCompression c);
 /// and leaves in `out` the bytes decoded before the problem. "" on success.
 std::string decompress(ChunkCompression c, const std::uint8_t* in, std::size_t inSize,
                        std::size_t expectedSize, std::vector<std::uint8_t>& out);
+
+/// A chunk's records, read where they are when the chunk is stored uncompressed (`in` itself,
+/// not copied), else decompressed into `buffer`; `records` views them either way. Errors as
+/// decompress(); what decoded before an error stays in `records`.
+std::string chunkRecords(ChunkCompression c, const std::uint8_t* in, std::size_t inSize,
+                         std::size_t expectedSize, std::vector<std::uint8_t>& buffer,
+                         BytesView& records);
 
 }  // namespace strata::rosmsg

@@ -41,6 +41,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -64,7 +65,11 @@ struct FieldReader {
 /// the sizes do not hold together.
 class CloudLayout {
  public:
+  /// The points in `cloud.data`.
   explicit CloudLayout(const PointCloud2& cloud);
+  /// The points in `size` bytes at `data` instead (a cloud decoded in place, codec.h's
+  /// decodeInPlace); they must outlive the layout.
+  CloudLayout(const PointCloud2& cloud, const std::uint8_t* data, std::size_t size);
   std::optional<FieldRef> field(const std::string& name) const;
   /// The first of `names` the cloud has, with its name.
   std::optional<std::pair<std::string, FieldRef>> firstField(
@@ -77,9 +82,12 @@ class CloudLayout {
   /// A reader of field `f` and the first byte of point (row, col), for loops over points.
   FieldReader reader(const FieldRef& f) const;
   const std::uint8_t* point(std::size_t row, std::size_t col) const;
+  /// Whether the cloud's byte order is not the host's.
+  bool swapped() const { return swap_; }
 
  private:
   const PointCloud2& cloud_;
+  const std::uint8_t* data_ = nullptr;
   std::size_t rows_ = 0, cols_ = 0;
   bool swap_ = false;
 };
@@ -107,6 +115,41 @@ struct CloudInfo {
 
 /// Whether the cloud becomes a rotating scan under `options` (x, y, z, ring and a time field).
 bool isRotatingScan(const CloudLayout& layout, const CloudOptions& options);
+
+/// Converts clouds one after another, keeping its buffers from cloud to cloud (the clouds of a
+/// recording have about the same size: after the first, no point-sized allocation but the
+/// observation's own). Clouds in the layout drivers write (x, y, z as float32 in the host's byte
+/// order, ring uint8 or uint16, time float32 or uint32, intensity float32; any offsets, padding
+/// and extra fields) are read at fixed offsets; any other layout field by field. Both read the
+/// same values and share the conversion code: the observation is the same.
+class CloudConverter {
+ public:
+  CloudConverter();
+  ~CloudConverter();
+  CloudConverter(const CloudConverter&) = delete;
+  CloudConverter& operator=(const CloudConverter&) = delete;
+
+  /// As the free toPointCloud below.
+  void toPointCloud(const PointCloud2& cloud, const CloudLayout& layout,
+                    const mrpt::poses::CPose3D& frameOnRobot, const std::string& label,
+                    const CloudOptions& options, mrpt::obs::CObservationPointCloud& out,
+                    CloudInfo& info);
+  /// As the free toRotatingScan below.
+  void toRotatingScan(const PointCloud2& cloud, const CloudLayout& layout,
+                      const mrpt::poses::CPose3D& frameOnRobot, const std::string& label,
+                      const CloudOptions& options, mrpt::obs::CObservationRotatingScan& out,
+                      CloudInfo& info);
+  /// false: every layout field by field (the tests compare both ways). Default true.
+  void setFixedOffsets(bool enabled) { fixedOffsets_ = enabled; }
+  /// Whether the last cloud converted was read at fixed offsets.
+  bool lastReadAtFixedOffsets() const { return lastFixed_; }
+
+  struct Buffers;  ///< the scratch vectors (defined where they are used)
+
+ private:
+  std::unique_ptr<Buffers> buffers_;
+  bool fixedOffsets_ = true, lastFixed_ = false;
+};
 
 /// PointCloud2 -> CObservationPointCloud; throws ConversionError without x, y, z.
 void toPointCloud(const PointCloud2& cloud, const CloudLayout& layout,

@@ -225,6 +225,7 @@ class RecordingReader {
   TFMessage tfMessage_;
   PoseStamped pose_;
   PoseWithCovarianceStamped poseCov_;
+  CloudConverter clouds_;
 
   mutable RecordingStats stats_;
 };

@@ -95,6 +95,11 @@ class Ros1Reader {
     v.resize(n);
     if (n) std::memcpy(v.data(), in_.take(n * sizeof(T), "array"), n * sizeof(T));
   }
+  /// A uint8 sequence left in the buffer: `data` points at its `size` bytes.
+  void bytesInPlace(const std::uint8_t*& data, std::size_t& size) {
+    size = count(1);
+    data = in_.take(size, "array");
+  }
   template <class T, std::size_t N>
   void fixed(std::array<T, N>& a) {
     std::memcpy(a.data(), in_.take(N * sizeof(T), "fixed array"), N * sizeof(T));
@@ -166,6 +171,11 @@ class CdrReader {
     const std::size_t n = count(sizeof(T));
     v.resize(n);
     if (n) bulk(v.data(), n);
+  }
+  /// A uint8 sequence left in the buffer (bytes need no swapping nor alignment).
+  void bytesInPlace(const std::uint8_t*& data, std::size_t& size) {
+    size = count(1);
+    data = in_.take(size, "array");
   }
   template <class T, std::size_t N>
   void fixed(std::array<T, N>& a) {
