@@ -5,10 +5,16 @@
 // rosbag2rawlog cannot read organised clouds with NaN points (ros1bridge's fromROS asserts on
 // the azimuth of a NaN point) and converts no sensor_msgs/LaserScan at all in 2.5.8.
 //
-// Prints per round the wall and CPU time of the three, the ratios, and how the observations
+// Two rawlogs for rawlog_source: rosbag2rawlog's (its own scans: 1 cm ranges in 360 azimuth
+// bins, no tf) and the one `strata convert` writes from the bag (the observations rosbag_source
+// gives, checked equal here), so that reading the bag directly is compared with reading the
+// same observations from a rawlog. mcap_source reads the same recording as an MCAP file.
+//
+// Prints per round the wall and CPU time of each, the ratios, and how the observations
 // compare: count, stamps, sensor poses, ranges (ours at 1 mm from the points, theirs at 1 cm
 // in 360 azimuth bins).
 //   bench_rosbag [--rounds N]
+#include "mcap_source.h"
 #include "rawlog_reader.h"
 #include "rosbag_source.h"
 
@@ -73,13 +79,22 @@ std::vector<Frame> readRawlog(const std::string& path) {
   return out;
 }
 
-std::vector<Frame> readBag(const std::string& path) {
-  strata::testing::Harness<strata::ros1::RosbagSource> h(
-      {{"file", path}, {"range_resolution", "0.0010000000474974513"}, {"ring_count", "181"}});
+// The source parameters of the rotating scans: 1 mm (the float the simulator wrote), 181 rings.
+constexpr const char* kRangeResolution = "0.0010000000474974513";
+constexpr const char* kRingCount = "181";
+
+template <class Source>
+std::vector<Frame> readRecording(const std::string& path) {
+  strata::testing::Harness<Source> h(
+      {{"file", path}, {"range_resolution", kRangeResolution}, {"ring_count", kRingCount}});
   std::vector<Frame> out;
   Frame f;
   while (h.plugin().next(f)) out.push_back(f), f = Frame();
   return out;
+}
+
+std::vector<Frame> readBag(const std::string& path) {
+  return readRecording<strata::ros1::RosbagSource>(path);
 }
 
 mrpt::obs::CObservationRotatingScan::Ptr scanOf(const Frame& f) {
@@ -149,6 +164,23 @@ void compare(const std::vector<Frame>& ours, const std::vector<Frame>& theirs) {
       ourZ, theirZ);
 }
 
+/// Whether `a` and `b` hold the same rotating scans (stamps, poses, range images, geometry).
+bool sameScans(const std::vector<Frame>& a, const std::vector<Frame>& b) {
+  if (a.size() != b.size()) return false;
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    const auto x = scanOf(a[i]), y = scanOf(b[i]);
+    if (!x || !y || x->timestamp != y->timestamp || x->rangeImage != y->rangeImage ||
+        x->startAzimuth != y->startAzimuth || x->azimuthSpan != y->azimuthSpan ||
+        x->sweepDuration != y->sweepDuration || !(x->sensorPose == y->sensorPose))
+      return false;
+  }
+  return true;
+}
+
+void printRow(const char* round, const char* what, const Timing& t) {
+  std::printf("%-5s  %-44s  %8.3f  %8.3f\n", round, what, t.wall, t.cpu);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -162,35 +194,62 @@ int main(int argc, char** argv) {
     return 1;
   }
   const std::string dir = strata::testing::makeTempFolder("bench-rosbag");
-  const std::string bag = dir + "/campus_returns.bag", yml = dir + "/rosbag2rawlog.yml",
-                    converted = dir + "/converted.rawlog";
-  runTimed(std::string(STRATA_CLI) + " convert " + rawlog + " -o " + bag +
-           " --set writer.sweep_duration=4.8 --set writer.organised_clouds=false --quiet");
+  const std::string bag = dir + "/campus_returns.bag", mcap = dir + "/campus_mcap.mcap",
+                    yml = dir + "/rosbag2rawlog.yml", converted = dir + "/converted.rawlog",
+                    ourRawlog = dir + "/strata_convert.rawlog";
+  const std::string writer =
+      " --set writer.sweep_duration=4.8 --set writer.organised_clouds=false --quiet";
+  runTimed(std::string(STRATA_CLI) + " convert " + rawlog + " -o " + bag + writer);
+  runTimed(std::string(STRATA_CLI) + " convert " + rawlog + " -o " + mcap + writer +
+           " --set writer.compression=none");
+  // The observations rosbag_source gives, as a rawlog (the same source parameters).
+  runTimed(std::string(STRATA_CLI) + " convert " + bag + " -o " + ourRawlog +
+           " --set source.range_resolution=" + kRangeResolution +
+           " --set source.ring_count=" + kRingCount + " --quiet");
   std::ofstream(yml) << "sensors:\n  ROTATING_LASER:\n    type: CObservationRotatingScan\n"
                         "    topic: /ROTATING_LASER\n";
+  const auto mb = [](const std::string& f) { return static_cast<double>(fs::file_size(f)) / 1e6; };
   std::printf(
       "bag: %s, %.1f MB, 63 PointCloud2 (x y z ring time; returns only, uncompressed "
-      "chunks)\n\n",
-      bag.c_str(), static_cast<double>(fs::file_size(bag)) / 1e6);
-  std::printf("%-5s  %-36s  %8s  %8s\n", "round", "", "wall s", "cpu s");
-  std::vector<Frame> ours, theirs;
+      "chunks); the same as MCAP (uncompressed chunks) %.1f MB\n",
+      bag.c_str(), mb(bag), mb(mcap));
+  std::printf("strata convert's rawlog of the bag: %.1f MB\n\n", mb(ourRawlog));
+  std::printf("%-5s  %-44s  %8s  %8s\n", "round", "", "wall s", "cpu s");
+  std::vector<Frame> ours, theirs, oursFromRawlog, oursFromMcap;
   for (int round = 1; round <= rounds; ++round) {
     const Timing anchor = runTimed(std::string(STRATA_ROSBAG2RAWLOG) + " -c " + yml + " -o " +
                                    converted + " -f map -w " + bag + " >/dev/null 2>&1");
     const Timing readConverted = timeHere([&] { theirs = readRawlog(converted); });
+    const Timing readOurs = timeHere([&] { oursFromRawlog = readRawlog(ourRawlog); });
     const Timing direct = timeHere([&] { ours = readBag(bag); });
-    std::printf("%-5d  %-36s  %8.3f  %8.3f\n", round, "rosbag2rawlog (anchor)", anchor.wall,
-                anchor.cpu);
-    std::printf("%-5s  %-36s  %8.3f  %8.3f\n", "", "rawlog_source on its rawlog",
-                readConverted.wall, readConverted.cpu);
-    std::printf("%-5s  %-36s  %8.3f  %8.3f\n", "", "rosbag_source on the bag (ours)", direct.wall,
-                direct.cpu);
+    const Timing directMcap =
+        timeHere([&] { oursFromMcap = readRecording<strata::mcap::McapSource>(mcap); });
+    const std::string n = std::to_string(round);
+    printRow(n.c_str(), "rosbag2rawlog (anchor)", anchor);
+    printRow("", "rawlog_source on its rawlog", readConverted);
+    printRow("", "rawlog_source on strata convert's rawlog", readOurs);
+    printRow("", "rosbag_source on the bag (ours)", direct);
+    printRow("", "mcap_source on the MCAP file (ours)", directMcap);
     std::printf(
-        "%-5s  ratios (wall): conversion / ours %.2fx, conversion + read / ours %.2fx, "
-        "rawlog_source / ours %.2fx\n",
-        "", anchor.wall / direct.wall, (anchor.wall + readConverted.wall) / direct.wall,
-        readConverted.wall / direct.wall);
+        "%-5s  conversion / rosbag_source: wall %.2fx; conversion + read / rosbag_source: wall "
+        "%.2fx\n",
+        "", anchor.wall / direct.wall, (anchor.wall + readConverted.wall) / direct.wall);
+    std::printf(
+        "%-5s  rawlog_source on the same observations / ours: rosbag_source wall %.2fx cpu %.2fx, "
+        "mcap_source wall %.2fx cpu %.2fx\n",
+        "", readOurs.wall / direct.wall, readOurs.cpu / direct.cpu, readOurs.wall / directMcap.wall,
+        readOurs.cpu / directMcap.cpu);
+    std::printf(
+        "%-5s  rawlog_source on rosbag2rawlog's rawlog / ours: rosbag_source wall %.2fx cpu "
+        "%.2fx, mcap_source wall %.2fx cpu %.2fx\n",
+        "", readConverted.wall / direct.wall, readConverted.cpu / direct.cpu,
+        readConverted.wall / directMcap.wall, readConverted.cpu / directMcap.cpu);
   }
+  std::printf("\nrosbag2rawlog's rawlog: %.1f MB\n", mb(converted));
+  std::printf(
+      "strata convert's rawlog holds the observations rosbag_source gives: %s; mcap_source "
+      "gives them too: %s\n",
+      sameScans(ours, oursFromRawlog) ? "yes" : "NO", sameScans(ours, oursFromMcap) ? "yes" : "NO");
   compare(ours, theirs);
 
   const std::string real =

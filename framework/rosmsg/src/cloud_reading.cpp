@@ -37,6 +37,37 @@ double pointTime(double v, std::uint8_t datatype, double stamp) {
   return v * 1e-9;  // integer fields: nanoseconds (Ouster `t`, Livox `offset_time`)
 }
 
+/// The value std::nth_element puts at `values.begin() + k` (the k-th smallest), found exactly but
+/// mostly without selecting over every value: the k-th smallest of a sample of every 64th value
+/// brackets it with a few percent of them, one pass counts the values below the bracket and
+/// keeps those inside, and the selection runs on those. When the bracket misses (values outside
+/// the sample's spread) it runs on all of them. `values` is reordered; `inside` is scratch.
+double kthSmallest(std::vector<double>& values, std::size_t k, std::vector<double>& inside) {
+  constexpr std::size_t kEvery = 64;
+  const std::size_t n = values.size();
+  const auto select = [](std::vector<double>& v, std::size_t i) {
+    std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(i), v.end());
+    return v[i];
+  };
+  if (n < 16 * kEvery) return select(values, k);
+  inside.clear();
+  for (std::size_t i = 0; i < n; i += kEvery) inside.push_back(values[i]);
+  // The sample's k-th at +-5 % of its size (3.5 standard errors of a median of 1,000 samples).
+  const std::size_t m = inside.size(), at = k * m / n, margin = m / 20 + 1;
+  const double lo = select(inside, at > margin ? at - margin : 0);
+  const double hi = select(inside, std::min(m - 1, at + margin));
+  std::size_t below = 0, kept = 0;
+  inside.resize(n);
+  for (const double v : values) {  // without branches: which values are kept is data
+    below += v < lo;
+    inside[kept] = v;
+    kept += (v >= lo) & (v <= hi);
+  }
+  inside.resize(kept);
+  if (k < below || k - below >= kept) return select(values, k);
+  return select(inside, k - below);
+}
+
 /// std::llround for |v| < 2^52 without libm's call: the integer part, one more away from zero
 /// from a fraction of one half.
 long long roundHalfAway(double v) {
@@ -60,9 +91,8 @@ struct CloudConverter::Buffers {
   std::vector<double> sinSum, dirX, dirY;  // per ring; per organised column
   std::vector<std::size_t> ringReturns;
   // organiseByAzimuth: returns grouped by ring (ringStart[r] .. ringStart[r + 1] in byRing)
-  std::vector<std::size_t> ringStart, byRing;
-  std::vector<double> advances, past;
-  std::vector<long long> column;
+  std::vector<std::size_t> ringStart, byRing, next;
+  std::vector<double> advances, inside;
 };
 
 CloudConverter::CloudConverter() : buffers_(std::make_unique<Buffers>()) {}
@@ -153,18 +183,23 @@ std::pair<double, double> fitColumns(const std::vector<double>& sx, const std::v
 /// What the pass over a rotating scan's points found besides its returns.
 struct ScanPass {
   std::size_t rings = 0;
-  double tMin = std::numeric_limits<double>::infinity(), tMax = -tMin;
+  double tMin = std::numeric_limits<double>::infinity(), tMax = -tMin;  // of every point
+  // The returns of the earliest and of the latest time (the first, the last of equal ones).
+  std::size_t earliest = 0, latest = 0;
 };
 
 /// Every point of the cloud: ring and time checked, time span, returns with their range (and
-/// azimuth or column direction), per-ring elevation sums.
+/// azimuth or column direction), per-ring return counts and (with `elevations`) elevation sums.
 template <class Points>
 void gatherReturns(const CloudLayout& layout, const Points& points, std::uint8_t timeType,
-                   double stamp, const CloudOptions& options, bool organised,
+                   double stamp, const CloudOptions& options, bool organised, bool elevations,
                    CloudConverter::Buffers& b, ScanPass& pass, CloudInfo& info) {
   std::size_t rings = options.ringCount;
   double tMin = pass.tMin, tMax = pass.tMax;
   const std::size_t cols = layout.cols();
+  b.returns.resize(layout.size());  // at most one return per point; cut to the returns below
+  std::size_t n = 0;
+  double earliestTime = std::numeric_limits<double>::infinity(), latestTime = -earliestTime;
   for (std::size_t r = 0; r < layout.rows() && cols > 0; ++r) {
     const std::uint8_t* pt = layout.point(r, 0);
     const std::size_t step = cols > 1 ? layout.point(r, 1) - pt : 0;
@@ -194,7 +229,7 @@ void gatherReturns(const CloudLayout& layout, const Points& points, std::uint8_t
         ++info.invalidPoints;
         continue;
       }
-      b.sinSum[row] += z / d;
+      if (elevations) b.sinSum[row] += z / d;
       ++b.ringReturns[row];
       float azimuth = 0;
       if (organised) {
@@ -204,11 +239,20 @@ void gatherReturns(const CloudLayout& layout, const Points& points, std::uint8_t
         // Single precision is plenty to bin a return (a firing step is 1e-3 rad or more).
         azimuth = azimuthOf(static_cast<float>(y), static_cast<float>(x));
       }
-      b.returns.push_back({static_cast<std::uint32_t>(row), static_cast<std::uint32_t>(c),
-                           static_cast<std::uint32_t>(r * cols + c), azimuth, d,
-                           std::isfinite(t) ? t : 0.0});
+      // Field by field into the buffer: a Return built aside and copied in stalled the loop
+      // (its small stores could not be forwarded to the copy's wide loads).
+      Return& ret = b.returns[n++];
+      ret.row = static_cast<std::uint32_t>(row);
+      ret.col = static_cast<std::uint32_t>(c);
+      ret.point = static_cast<std::uint32_t>(r * cols + c);
+      ret.azimuth = azimuth;
+      ret.range = d;
+      ret.time = std::isfinite(t) ? t : 0.0;
+      if (ret.time < earliestTime) earliestTime = ret.time, pass.earliest = n - 1;
+      if (ret.time >= latestTime) latestTime = ret.time, pass.latest = n - 1;
     }
   }
+  b.returns.resize(n);
   pass.rings = rings;
   pass.tMin = tMin, pass.tMax = tMax;
 }
@@ -217,94 +261,109 @@ void gatherReturns(const CloudLayout& layout, const Points& points, std::uint8_t
 /// between consecutive returns of a ring in time order; a return's column is its azimuth past
 /// the first firing's, in the turning direction, in steps. Time only tells which turn a return
 /// belongs to where a sweep overlaps its start, so gaps (rings that see the sky for half a turn)
-/// cannot shift columns.
-void organiseByAzimuth(CloudConverter::Buffers& b, std::size_t rings, double& start, double& step,
-                       std::size_t& cols) {
+/// cannot shift columns. `first` and `last` are the returns of the earliest and the latest time
+/// (the first and the last of them when several share it). Each return's `col` is left as its
+/// column plus `colOffset` (modulo 2^32: the image column is col - colOffset).
+void organiseByAzimuth(CloudConverter::Buffers& b, std::size_t rings, std::size_t first,
+                       std::size_t last, double& start, double& step, std::size_t& cols,
+                       std::uint32_t& colOffset) {
   std::vector<Return>& returns = b.returns;
+  const std::size_t n = returns.size();
   // Returns grouped by ring, each ring's in cloud order (a counting sort).
   b.ringStart.assign(rings + 1, 0);
   for (const Return& p : returns) ++b.ringStart[p.row + 1];
   for (std::size_t r = 0; r < rings; ++r) b.ringStart[r + 1] += b.ringStart[r];
-  b.byRing.resize(returns.size());
-  b.column.assign(b.ringStart.begin(), b.ringStart.end() - 1);  // next slot of each ring
-  for (std::size_t i = 0; i < returns.size(); ++i)
-    b.byRing[static_cast<std::size_t>(b.column[returns[i].row]++)] = i;
-  const auto byTime = [&](std::size_t a, std::size_t c) {
-    return returns[a].time < returns[c].time;
+  b.byRing.resize(n);
+  b.next.assign(b.ringStart.begin(), b.ringStart.end() - 1);
+  for (std::size_t i = 0; i < n; ++i) b.byRing[b.next[returns[i].row]++] = i;
+  const auto byTime = [&](std::size_t x, std::size_t y) {
+    return returns[x].time < returns[y].time;
   };
   const auto azimuth = [&](std::size_t i) { return static_cast<double>(returns[i].azimuth); };
-  b.advances.clear();
+  // Advances of each ring in time order (a ring found out of order is sorted and done again).
+  b.advances.resize(n);
+  std::size_t advances = 0;
   for (std::size_t r = 0; r < rings; ++r) {
-    const auto first = b.byRing.begin() + static_cast<std::ptrdiff_t>(b.ringStart[r]);
-    const auto last = b.byRing.begin() + static_cast<std::ptrdiff_t>(b.ringStart[r + 1]);
-    if (!std::is_sorted(first, last, byTime)) std::stable_sort(first, last, byTime);
-    for (auto k = first + (first != last); k < last; ++k)
-      b.advances.push_back(wrapAngle(azimuth(*k) - azimuth(*(k - 1))));
+    const std::size_t* ring = b.byRing.data() + b.ringStart[r];
+    const std::size_t count = b.ringStart[r + 1] - b.ringStart[r];
+    const std::size_t mark = advances;
+    bool sorted = true;
+    for (std::size_t k = 1; k < count; ++k) {
+      sorted = sorted && !byTime(ring[k], ring[k - 1]);
+      b.advances[advances++] = wrapAngle(azimuth(ring[k]) - azimuth(ring[k - 1]));
+    }
+    if (sorted) continue;
+    const auto begin = b.byRing.begin() + static_cast<std::ptrdiff_t>(b.ringStart[r]);
+    std::stable_sort(begin, begin + static_cast<std::ptrdiff_t>(count), byTime);
+    advances = mark;
+    for (std::size_t k = 1; k < count; ++k)
+      b.advances[advances++] = wrapAngle(azimuth(ring[k]) - azimuth(ring[k - 1]));
   }
-  std::vector<double>& advances = b.advances;
-  if (advances.empty()) {
+  b.advances.resize(advances);
+  if (advances == 0) {
     for (auto& p : returns) p.col = 0;
-    start = returns.empty() ? -kPi : returns.front().azimuth, step = 0, cols = 1;
+    start = returns.empty() ? -kPi : returns.front().azimuth, step = 0, cols = 1, colOffset = 0;
     return;
   }
-  std::nth_element(advances.begin(), advances.begin() + advances.size() / 2, advances.end());
-  step = advances[advances.size() / 2];
+  step = kthSmallest(b.advances, advances / 2, b.inside);
   if (!(std::fabs(step) > 1e-9))
     throw ConversionError("a rotating scan whose returns do not advance in azimuth");
-  const auto [first, last] =
-      std::minmax_element(returns.begin(), returns.end(),
-                          [](const Return& a, const Return& c) { return a.time < c.time; });
-  const double az0 = first->azimuth, t0 = first->time, sweep = last->time - first->time;
+  const double az0 = returns[first].azimuth, t0 = returns[first].time;
+  const double sweep = returns[last].time - t0;
   const double turn = step > 0 ? 1.0 : -1.0;
+  // Columns, and the sums of the least-squares fit of the columns' azimuths, in one pass: the
+  // columns counted from the first return's (c0), so that their sums stay exact integers.
   long long lo = std::numeric_limits<long long>::max(), hi = std::numeric_limits<long long>::min();
-  b.column.resize(returns.size());
-  b.past.resize(returns.size());  // azimuth past the first firing's
-  for (std::size_t i = 0; i < returns.size(); ++i) {
-    const Return& p = returns[i];
+  long long c0 = 0;
+  double sc = 0, su = 0, scc = 0, scu = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    Return& p = returns[i];
     double u = turn * (static_cast<double>(p.azimuth) - az0);  // in (-2 pi, 2 pi)
     if (u < 0) u += 2 * kPi;
     const double when = sweep > 0 ? (p.time - t0) / sweep : 0.5;
     if (when > 0.75 && u < 0.5 * kPi) u += 2 * kPi;  // past a full turn
     if (when < 0.25 && u > 1.5 * kPi) u -= 2 * kPi;  // just before the first firing
-    b.column[i] = roundHalfAway(u / std::fabs(step));
-    b.past[i] = u;
-    lo = std::min(lo, b.column[i]);
-    hi = std::max(hi, b.column[i]);
+    const long long column = roundHalfAway(u / std::fabs(step));
+    if (i == 0) c0 = column;
+    const auto c = static_cast<double>(column - c0);
+    sc += c, su += u, scc += c * c, scu += c * u;
+    p.col = static_cast<std::uint32_t>(column);
+    lo = std::min(lo, column);
+    hi = std::max(hi, column);
   }
   const long long span = hi - lo + 1;
-  if (span > 65535 || static_cast<std::size_t>(span) > 4 * returns.size() + 16)
+  if (span > 65535 || static_cast<std::size_t>(span) > 4 * n + 16)
     throw ConversionError("a rotating scan that spans " + std::to_string(span) + " firings of " +
-                          std::to_string(step) + " rad for " + std::to_string(returns.size()) +
-                          " returns");
+                          std::to_string(step) + " rad for " + std::to_string(n) + " returns");
   // The columns' azimuths fitted on every return (one return's azimuth is only as precise as a
-  // float): past = a + b * column.
-  double sc = 0, su = 0, scc = 0, scu = 0;
-  for (std::size_t i = 0; i < returns.size(); ++i) {
-    const double c = static_cast<double>(b.column[i] - lo);
-    returns[i].col = static_cast<std::uint32_t>(b.column[i] - lo);
-    sc += c, su += b.past[i], scc += c * c, scu += c * b.past[i];
-  }
-  const double n = static_cast<double>(returns.size()), den = n * scc - sc * sc;
-  const double slope = den > 0 ? (n * scu - sc * su) / den : std::fabs(step);
-  const double a = (su - slope * sc) / n;
+  // float): past = a + slope * (column - lo), the sums moved from c0 to lo.
+  const double count = static_cast<double>(n), shift = static_cast<double>(c0 - lo);
+  scc += 2 * shift * sc + count * shift * shift;
+  scu += shift * su;
+  sc += count * shift;
+  const double den = count * scc - sc * sc;
+  const double slope = den > 0 ? (count * scu - sc * su) / den : std::fabs(step);
+  const double a = (su - slope * sc) / count;
   start = az0 + turn * a;
   step = turn * slope;
   cols = static_cast<std::size_t>(span);
+  colOffset = static_cast<std::uint32_t>(lo);
 }
 
 /// The range and intensity images from the returns (the first return of a cell kept).
 template <class Points>
 void fillImages(const CloudLayout& layout, const Points& points, bool intensity, double unit,
-                const std::vector<Return>& returns, mrpt::obs::CObservationRotatingScan& out,
-                CloudInfo& info) {
+                const std::vector<Return>& returns, std::uint32_t colOffset,
+                mrpt::obs::CObservationRotatingScan& out, CloudInfo& info) {
   const double inv = 1.0 / unit;
   for (const auto& p : returns) {
+    const std::uint32_t col = p.col - colOffset;
     const double units = p.range * inv + 0.5;
     if (units >= 65535.5) {
       ++info.beyondRange;
       continue;
     }
-    auto& cell = out.rangeImage(static_cast<int>(p.row), static_cast<int>(p.col));
+    auto& cell = out.rangeImage(static_cast<int>(p.row), static_cast<int>(col));
     if (cell != 0) {
       ++info.sharedCells;
       continue;
@@ -313,7 +372,7 @@ void fillImages(const CloudLayout& layout, const Points& points, bool intensity,
     if (intensity) {
       const double v =
           points.intensity(layout.point(p.point / layout.cols(), p.point % layout.cols()));
-      out.intensityImage(static_cast<int>(p.row), static_cast<int>(p.col)) =
+      out.intensityImage(static_cast<int>(p.row), static_cast<int>(col)) =
           static_cast<std::uint8_t>(std::clamp(std::lround(v), 0L, 255L));
     }
   }
@@ -343,8 +402,6 @@ void CloudConverter::toRotatingScan(const PointCloud2& cloud, const CloudLayout&
   // Rings of every point (no-return points of organised clouds keep their ring).
   Buffers& b = *buffers_;
   const bool organised = layout.rows() > 1;
-  b.returns.clear();
-  b.returns.reserve(layout.size());
   b.sinSum.assign(kMaxRings, 0.0);
   b.ringReturns.assign(kMaxRings, 0);
   b.dirX.assign(organised ? layout.cols() : 0, 0.0);
@@ -352,12 +409,14 @@ void CloudConverter::toRotatingScan(const PointCloud2& cloud, const CloudLayout&
   ScanPass pass;
   double start = -kPi, step = 0;
   std::size_t cols = layout.cols();
+  std::uint32_t colOffset = 0;
   lastFixed_ = cloud_points::withPointReader(layout, f, fixedOffsets_, [&](const auto& points) {
-    gatherReturns(layout, points, time->second.datatype, stamp, options, organised, b, pass, info);
+    gatherReturns(layout, points, time->second.datatype, stamp, options, organised, ringElevations_,
+                  b, pass, info);
     if (organised)
       std::tie(start, step) = fitColumns(b.dirX, b.dirY);
     else
-      organiseByAzimuth(b, pass.rings, start, step, cols);
+      organiseByAzimuth(b, pass.rings, pass.earliest, pass.latest, start, step, cols, colOffset);
 
     out.rangeImage.resize(static_cast<int>(pass.rings), static_cast<int>(cols));
     out.rangeImage.fill(0);
@@ -367,7 +426,7 @@ void CloudConverter::toRotatingScan(const PointCloud2& cloud, const CloudLayout&
     } else {
       out.intensityImage.resize(0, 0);
     }
-    fillImages(layout, points, f.intensity.has_value(), unit, b.returns, out, info);
+    fillImages(layout, points, f.intensity.has_value(), unit, b.returns, colOffset, out, info);
   });
   const std::size_t rings = pass.rings;
   const double tMin = pass.tMin, tMax = pass.tMax;
@@ -389,8 +448,8 @@ void CloudConverter::toRotatingScan(const PointCloud2& cloud, const CloudLayout&
   out.lidarModel = "PointCloud2";
   info.rings = rings;
   info.columns = cols;
-  info.ringElevations.resize(rings);
-  for (std::size_t r = 0; r < rings; ++r)
+  info.ringElevations.resize(ringElevations_ ? rings : 0);
+  for (std::size_t r = 0; r < info.ringElevations.size(); ++r)
     info.ringElevations[r] =
         b.ringReturns[r]
             ? std::asin(std::clamp(b.sinSum[r] / static_cast<double>(b.ringReturns[r]), -1.0, 1.0))

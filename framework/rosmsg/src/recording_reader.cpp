@@ -245,6 +245,7 @@ void RecordingReader::ingest(const RawMessage& m) {
         mrpt::obs::CObservation::Ptr obs;
         if (isRotatingScan(layout, options_.cloud)) {
           auto rs = mrpt::obs::CObservationRotatingScan::Create();
+          clouds_.setRingElevations(!stats_.ringElevations.count(r.label));  // reported once
           clouds_.toRotatingScan(cloud_, layout, {}, r.label, options_.cloud, *rs, ci);
           if (!stats_.ringElevations.count(r.label))
             stats_.ringElevations[r.label] = ci.ringElevations;

@@ -141,6 +141,9 @@ class CloudConverter {
                       CloudInfo& info);
   /// false: every layout field by field (the tests compare both ways). Default true.
   void setFixedOffsets(bool enabled) { fixedOffsets_ = enabled; }
+  /// false: rotating scans leave CloudInfo::ringElevations empty (a reader reports the first
+  /// scan's only; the division per return is saved). Default true.
+  void setRingElevations(bool enabled) { ringElevations_ = enabled; }
   /// Whether the last cloud converted was read at fixed offsets.
   bool lastReadAtFixedOffsets() const { return lastFixed_; }
 
@@ -148,7 +151,7 @@ class CloudConverter {
 
  private:
   std::unique_ptr<Buffers> buffers_;
-  bool fixedOffsets_ = true, lastFixed_ = false;
+  bool fixedOffsets_ = true, ringElevations_ = true, lastFixed_ = false;
 };
 
 /// PointCloud2 -> CObservationPointCloud; throws ConversionError without x, y, z.
