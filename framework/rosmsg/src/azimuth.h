@@ -17,16 +17,13 @@ inline float azimuthOf(float y, float x) {
   const double ax = std::fabs(static_cast<double>(x)), ay = std::fabs(static_cast<double>(y));
   const double hi = ax > ay ? ax : ay, lo = ax > ay ? ay : ax;
   const double t = hi > 0 ? lo / hi : 0.0;
-  const double s = t * t;
-  double a = 0.0028662257;
-  a = a * s - 0.0161657367;
-  a = a * s + 0.0429096138;
-  a = a * s - 0.0752896400;
-  a = a * s + 0.1065626393;
-  a = a * s - 0.1420889944;
-  a = a * s + 0.1999355085;
-  a = a * s - 0.3333314528;
-  a = t + t * s * a;
+  // Estrin's scheme: pairs of terms side by side, so that the chain of dependent operations is
+  // half as long as Horner's (the loop over a cloud's points waited on it).
+  const double s = t * t, s2 = s * s, s4 = s2 * s2;
+  const double p01 = -0.3333314528 + 0.1999355085 * s, p23 = -0.1420889944 + 0.1065626393 * s;
+  const double p45 = -0.0752896400 + 0.0429096138 * s, p67 = -0.0161657367 + 0.0028662257 * s;
+  const double p = (p01 + p23 * s2) + (p45 + p67 * s2) * s4;
+  double a = t + t * s * p;
   if (ay > ax) a = 0.5 * kPi - a;
   if (std::signbit(x)) a = kPi - a;
   return static_cast<float>(std::signbit(y) ? -a : a);

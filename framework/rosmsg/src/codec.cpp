@@ -6,20 +6,28 @@ namespace strata::rosmsg {
 
 const char* encodingName(Encoding encoding) { return encoding == Encoding::Ros1 ? "ros1" : "cdr"; }
 
-template <class T>
-DecodeInfo decode(Encoding encoding, const std::uint8_t* data, std::size_t size, T& out) {
-  out = T{};
+namespace {
+/// Reads `m` (a message, or a layout's view of one) in `encoding`.
+template <class M>
+DecodeInfo read(Encoding encoding, const std::uint8_t* data, std::size_t size, M& m) {
   DecodeInfo info;
   if (encoding == Encoding::Ros1) {
     Ros1Reader r(data, size);
-    layout::message(r, out);
+    layout::message(r, m);
     info.trailingBytes = r.remaining();
   } else {
     CdrReader r(data, size);
-    layout::message(r, out);
+    layout::message(r, m);
     info.trailingBytes = r.remaining();
   }
   return info;
+}
+}  // namespace
+
+template <class T>
+DecodeInfo decode(Encoding encoding, const std::uint8_t* data, std::size_t size, T& out) {
+  out = T{};
+  return read(encoding, data, size, out);
 }
 
 DecodeInfo decodeInPlace(Encoding encoding, const std::uint8_t* data, std::size_t size,
@@ -27,17 +35,7 @@ DecodeInfo decodeInPlace(Encoding encoding, const std::uint8_t* data, std::size_
   out = PointCloud2{};
   points = BytesView{};
   layout::PointCloud2InPlace m{out, points};
-  DecodeInfo info;
-  if (encoding == Encoding::Ros1) {
-    Ros1Reader r(data, size);
-    layout::message(r, m);
-    info.trailingBytes = r.remaining();
-  } else {
-    CdrReader r(data, size);
-    layout::message(r, m);
-    info.trailingBytes = r.remaining();
-  }
-  return info;
+  return read(encoding, data, size, m);
 }
 
 template <class T>

@@ -2,9 +2,10 @@
 /// sensor_msgs/PointCloud2 <-> MRPT point observations.
 ///
 /// Reading: a cloud's layout is checked once (CloudLayout: every point of every row inside
-/// `data`, every field inside `pointStep`, known datatypes); fields of any datatype, byte order
-/// and alignment are then read as numbers. Points are in the cloud's frame (`header.frameId`);
-/// the observation's sensor pose is that frame on the robot.
+/// `data`, or the bytes a cloud decoded in place views, every field inside `pointStep`, known
+/// datatypes); fields of any datatype, byte order and alignment are then read as numbers (the
+/// drivers' layout at fixed offsets, see CloudConverter). Points are in the cloud's frame
+/// (`header.frameId`); the observation's sensor pose is that frame on the robot.
 ///
 /// - **Rotating scan** (CObservationRotatingScan): when the cloud has a ring field and a time
 ///   field (Velodyne `ring`/`time`, Ouster `ring`/`t`, Hesai `ring`/`timestamp`, ...). Row r of
@@ -12,9 +13,10 @@
 ///   to scan); columns are firings:
 ///     - an organised cloud (height > 1) keeps its columns;
 ///     - an unorganised one (height 1, no-returns dropped) is sorted by time within each ring,
-///       and each point goes to column round((azimuth - azimuth0) / step) with the step the
-///       median azimuth advance between consecutive firings of a ring (azimuth unwrapped in the
-///       turning direction from the first firing).
+///       and each point goes to column round((azimuth - azimuth0) / step) (azimuths in single
+///       precision, as close as atan2f is), with the step the median azimuth advance between
+///       consecutive firings of a ring (azimuth unwrapped in the turning direction from the
+///       first firing).
 ///   rangeImage = round(|p| / rangeResolution) (0: no return, NaN point or beyond 65535 units);
 ///   startAzimuth and azimuthSpan = (columns - 1) * step come from a least-squares fit of the
 ///   columns' azimuths; `timestamp` is the header stamp plus the earliest point time (MRPT: the
