@@ -251,7 +251,7 @@ void organiseByAzimuth(CloudConverter::Buffers& b, std::size_t rings, std::size_
   };
   const auto azimuth = [&](std::size_t i) { return static_cast<double>(returns[i].azimuth); };
   // Advances of each ring in time order (a ring found out of order is sorted and done again).
-  b.advances.resize(n);
+  if (b.advances.size() < n) b.advances.resize(n);  // kept from cloud to cloud: no zero-filling
   std::size_t advances = 0;
   for (std::size_t r = 0; r < rings; ++r) {
     const std::size_t* ring = b.byRing.data() + b.ringStart[r];
@@ -269,18 +269,20 @@ void organiseByAzimuth(CloudConverter::Buffers& b, std::size_t rings, std::size_
     for (std::size_t k = 1; k < count; ++k)
       b.advances[advances++] = wrapAngle(azimuth(ring[k]) - azimuth(ring[k - 1]));
   }
-  b.advances.resize(advances);
   if (advances == 0) {
     for (auto& p : returns) p.col = 0;
     start = returns.empty() ? -kPi : returns.front().azimuth, step = 0, cols = 1, colOffset = 0;
     return;
   }
-  step = kthSmallest(b.advances, advances / 2, b.inside);
+  step = kthSmallest(b.advances.data(), advances, advances / 2, b.inside);
   if (!(std::fabs(step) > 1e-9))
     throw ConversionError("a rotating scan whose returns do not advance in azimuth");
   const double az0 = returns[first].azimuth, t0 = returns[first].time;
   const double sweep = returns[last].time - t0;
   const double turn = step > 0 ? 1.0 : -1.0;
+  // A sweep of no duration puts every return at its middle: neither early nor late.
+  const double late = sweep > 0 ? 0.75 * sweep : std::numeric_limits<double>::infinity();
+  const double early = sweep > 0 ? 0.25 * sweep : -std::numeric_limits<double>::infinity();
   // Columns, and the sums of the least-squares fit of the columns' azimuths, in one pass: the
   // columns counted from the first return's (c0), so that their sums stay exact integers.
   long long lo = std::numeric_limits<long long>::max(), hi = std::numeric_limits<long long>::min();
@@ -290,9 +292,10 @@ void organiseByAzimuth(CloudConverter::Buffers& b, std::size_t rings, std::size_
     Return& p = returns[i];
     double u = turn * (static_cast<double>(p.azimuth) - az0);  // in (-2 pi, 2 pi)
     if (u < 0) u += 2 * kPi;
-    const double when = sweep > 0 ? (p.time - t0) / sweep : 0.5;
-    if (when > 0.75 && u < 0.5 * kPi) u += 2 * kPi;  // past a full turn
-    if (when < 0.25 && u > 1.5 * kPi) u -= 2 * kPi;  // just before the first firing
+    // When in the sweep: past three quarters, or before one (no division per return).
+    const double since = p.time - t0;
+    if (since > late && u < 0.5 * kPi) u += 2 * kPi;   // past a full turn
+    if (since < early && u > 1.5 * kPi) u -= 2 * kPi;  // just before the first firing
     const long long column = roundHalfAway(u / std::fabs(step));
     if (i == 0) c0 = column;
     const auto c = static_cast<double>(column - c0);
@@ -388,11 +391,16 @@ void CloudConverter::toRotatingScan(const PointCloud2& cloud, const CloudLayout&
     else
       organiseByAzimuth(b, pass.rings, pass.earliest, pass.latest, start, step, cols, colOffset);
 
-    out.rangeImage.resize(static_cast<int>(pass.rings), static_cast<int>(cols));
-    out.rangeImage.fill(0);
+    // CMatrixDynamic zero-fills the buffer it allocates on a new size; a kept one is cleared.
+    const auto zeroed = [&](auto& image) {
+      const bool same =
+          image.rows() == static_cast<int>(pass.rings) && image.cols() == static_cast<int>(cols);
+      image.resize(static_cast<int>(pass.rings), static_cast<int>(cols));
+      if (same) image.fill(0);
+    };
+    zeroed(out.rangeImage);
     if (f.intensity) {
-      out.intensityImage.resize(static_cast<int>(pass.rings), static_cast<int>(cols));
-      out.intensityImage.fill(0);
+      zeroed(out.intensityImage);
     } else {
       out.intensityImage.resize(0, 0);
     }

@@ -360,7 +360,7 @@ TEST(RosmsgCloudLayouts, KthSmallestIsNthElement) {
       for (const std::size_t k : {std::size_t{0}, n / 2, n - 1}) {
         std::vector<double> a = *v, b = *v;
         std::nth_element(b.begin(), b.begin() + static_cast<std::ptrdiff_t>(k), b.end());
-        EXPECT_EQ(kthSmallest(a, k, inside), b[k]) << n << " " << k;
+        EXPECT_EQ(kthSmallest(a.data(), a.size(), k, inside), b[k]) << n << " " << k;
       }
   }
 }
