@@ -196,16 +196,18 @@ int main(int argc, char** argv) {
   const std::string dir = strata::testing::makeTempFolder("bench-rosbag");
   const std::string bag = dir + "/campus_returns.bag", mcap = dir + "/campus_mcap.mcap",
                     yml = dir + "/rosbag2rawlog.yml", converted = dir + "/converted.rawlog",
-                    ourRawlog = dir + "/strata_convert.rawlog";
+                    ourRawlog = dir + "/strata_convert.rawlog",
+                    ourRawlogGz = dir + "/strata_convert_gz.rawlog.gz";
   const std::string writer =
       " --set writer.sweep_duration=4.8 --set writer.organised_clouds=false --quiet";
   runTimed(std::string(STRATA_CLI) + " convert " + rawlog + " -o " + bag + writer);
   runTimed(std::string(STRATA_CLI) + " convert " + rawlog + " -o " + mcap + writer +
            " --set writer.compression=none");
   // The observations rosbag_source gives, as a rawlog (the same source parameters).
-  runTimed(std::string(STRATA_CLI) + " convert " + bag + " -o " + ourRawlog +
-           " --set source.range_resolution=" + kRangeResolution +
-           " --set source.ring_count=" + kRingCount + " --quiet");
+  for (const std::string& out : {ourRawlog, ourRawlogGz})
+    runTimed(std::string(STRATA_CLI) + " convert " + bag + " -o " + out +
+             " --set source.range_resolution=" + kRangeResolution +
+             " --set source.ring_count=" + kRingCount + " --quiet");
   std::ofstream(yml) << "sensors:\n  ROTATING_LASER:\n    type: CObservationRotatingScan\n"
                         "    topic: /ROTATING_LASER\n";
   const auto mb = [](const std::string& f) { return static_cast<double>(fs::file_size(f)) / 1e6; };
@@ -213,14 +215,16 @@ int main(int argc, char** argv) {
       "bag: %s, %.1f MB, 63 PointCloud2 (x y z ring time; returns only, uncompressed "
       "chunks); the same as MCAP (uncompressed chunks) %.1f MB\n",
       bag.c_str(), mb(bag), mb(mcap));
-  std::printf("strata convert's rawlog of the bag: %.1f MB\n\n", mb(ourRawlog));
+  std::printf("strata convert's rawlog of the bag: %.1f MB, gzip-compressed %.1f MB\n\n",
+              mb(ourRawlog), mb(ourRawlogGz));
   std::printf("%-5s  %-44s  %8s  %8s\n", "round", "", "wall s", "cpu s");
-  std::vector<Frame> ours, theirs, oursFromRawlog, oursFromMcap;
+  std::vector<Frame> ours, theirs, oursFromRawlog, oursFromGz, oursFromMcap;
   for (int round = 1; round <= rounds; ++round) {
     const Timing anchor = runTimed(std::string(STRATA_ROSBAG2RAWLOG) + " -c " + yml + " -o " +
                                    converted + " -f map -w " + bag + " >/dev/null 2>&1");
     const Timing readConverted = timeHere([&] { theirs = readRawlog(converted); });
     const Timing readOurs = timeHere([&] { oursFromRawlog = readRawlog(ourRawlog); });
+    const Timing readOursGz = timeHere([&] { oursFromGz = readRawlog(ourRawlogGz); });
     const Timing direct = timeHere([&] { ours = readBag(bag); });
     const Timing directMcap =
         timeHere([&] { oursFromMcap = readRecording<strata::mcap::McapSource>(mcap); });
@@ -228,6 +232,7 @@ int main(int argc, char** argv) {
     printRow(n.c_str(), "rosbag2rawlog (anchor)", anchor);
     printRow("", "rawlog_source on its rawlog", readConverted);
     printRow("", "rawlog_source on strata convert's rawlog", readOurs);
+    printRow("", "rawlog_source on it gzip-compressed", readOursGz);
     printRow("", "rosbag_source on the bag (ours)", direct);
     printRow("", "mcap_source on the MCAP file (ours)", directMcap);
     std::printf(
@@ -240,16 +245,21 @@ int main(int argc, char** argv) {
         "", readOurs.wall / direct.wall, readOurs.cpu / direct.cpu, readOurs.wall / directMcap.wall,
         readOurs.cpu / directMcap.cpu);
     std::printf(
+        "%-5s  rawlog_source on the same observations gzip-compressed / ours: rosbag_source "
+        "wall %.2fx cpu %.2fx\n",
+        "", readOursGz.wall / direct.wall, readOursGz.cpu / direct.cpu);
+    std::printf(
         "%-5s  rawlog_source on rosbag2rawlog's rawlog / ours: rosbag_source wall %.2fx cpu "
         "%.2fx, mcap_source wall %.2fx cpu %.2fx\n",
         "", readConverted.wall / direct.wall, readConverted.cpu / direct.cpu,
         readConverted.wall / directMcap.wall, readConverted.cpu / directMcap.cpu);
   }
-  std::printf("\nrosbag2rawlog's rawlog: %.1f MB\n", mb(converted));
+  std::printf("\nrosbag2rawlog's rawlog: %.1f MB (gzip-compressed)\n", mb(converted));
   std::printf(
       "strata convert's rawlog holds the observations rosbag_source gives: %s; mcap_source "
       "gives them too: %s\n",
-      sameScans(ours, oursFromRawlog) ? "yes" : "NO", sameScans(ours, oursFromMcap) ? "yes" : "NO");
+      sameScans(ours, oursFromRawlog) && sameScans(ours, oursFromGz) ? "yes" : "NO",
+      sameScans(ours, oursFromMcap) ? "yes" : "NO");
   compare(ours, theirs);
 
   const std::string real =
