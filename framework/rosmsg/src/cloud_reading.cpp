@@ -46,15 +46,15 @@ long long roundHalfAway(double v) {
   return whole + (fraction >= 0.5) - (fraction <= -0.5);
 }
 
-}  // namespace
-
 /// One return of a rotating scan (a point with a finite, non-zero range).
 struct Return {
-  std::uint32_t row, col;  // image cell (col filled in later for unorganised clouds)
+  std::uint32_t row, col;  // image cell (unorganised clouds: col offset, see organiseByAzimuth)
   std::uint32_t point;     // index in the cloud (row-major)
   float azimuth;           // rad, from the float coordinates (unorganised clouds only)
   double range, time;      // m; s after the stamp (0 when not finite)
 };
+
+}  // namespace
 
 struct CloudConverter::Buffers {
   std::vector<Return> returns;
