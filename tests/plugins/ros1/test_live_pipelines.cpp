@@ -263,6 +263,13 @@ TEST_F(LivePipelines, SigintDuringAStreamEndsTheRunWithinSeconds) {
   auto play = ros.start({"rosbag", "play", "--quiet", "--loop", "--rate", "20",
                          "--wait-for-subscribers", generated("office_acquisition.bag")},
                         "play");
+  // Strata writes run.json once its run has started (a loaded machine or a sanitizer build takes
+  // seconds to load the plugins and subscribe); then 4 s of scans.
+  const auto started = std::chrono::steady_clock::now();
+  while (!std::filesystem::exists(run + "/run.json") &&
+         std::chrono::steady_clock::now() - started < std::chrono::seconds(60))
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  ASSERT_TRUE(std::filesystem::exists(run + "/run.json")) << readFile(dir_ + "/strata.log");
   std::this_thread::sleep_for(std::chrono::seconds(4));
   ASSERT_TRUE(play->running()) << readFile(dir_ + "/play.log");
   strata->signal(SIGINT);
@@ -273,7 +280,7 @@ TEST_F(LivePipelines, SigintDuringAStreamEndsTheRunWithinSeconds) {
   const std::string json = readFile(run + "/run.json");
   EXPECT_NE(json.find("\"status\": \"interrupted\""), std::string::npos) << json;
   EXPECT_NE(json.find("\"end\": \"SIGINT\""), std::string::npos) << json;
-  EXPECT_GE(reportNumber(json, "ros", "frames"), 10) << json;
-  EXPECT_EQ(readTum(run + "/trajectory.tum").size(),
-            static_cast<std::size_t>(reportNumber(json, "ros", "frames")));
+  const double frames = reportNumber(json, "ros", "frames");
+  ASSERT_GE(frames, 10) << json;
+  EXPECT_EQ(readTum(run + "/trajectory.tum").size(), static_cast<std::size_t>(frames));
 }
