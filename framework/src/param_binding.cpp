@@ -1,0 +1,46 @@
+#include <strata/param_binding.h>
+
+#include "text_util.h"
+
+#include <mrpt/core/bits_math.h>
+
+#include <sstream>
+
+namespace strata::detail {
+
+std::string formatParamReal(double value) { return formatNumber(value); }
+
+std::string formatParamFloat(float value) {
+  std::ostringstream s;
+  s.precision(7);
+  s << value;
+  return s.str();
+}
+
+std::string formatParamPose(const mrpt::poses::CPose2D& pose) {
+  return formatNumber(pose.x()) + " " + formatNumber(pose.y()) + " " +
+         formatNumber(mrpt::RAD2DEG(pose.phi()));
+}
+
+std::string formatParamPose(const mrpt::poses::CPose3D& pose) {
+  return formatNumber(pose.x()) + " " + formatNumber(pose.y()) + " " + formatNumber(pose.z()) +
+         " " + formatNumber(mrpt::RAD2DEG(pose.yaw())) + " " +
+         formatNumber(mrpt::RAD2DEG(pose.pitch())) + " " + formatNumber(mrpt::RAD2DEG(pose.roll()));
+}
+
+double degreesToRadians(double degrees) { return mrpt::DEG2RAD(degrees); }
+double radiansToDegrees(double radians) { return mrpt::RAD2DEG(radians); }
+
+void throwBindingError(const std::string& key, const std::string& what) {
+  throw Error("parameter binding of '" + key + "': " + what);
+}
+
+void throwNarrowingError(const Params& params, const std::string& key, long long value,
+                         long double lowest, long double highest) {
+  std::ostringstream s;
+  s.precision(20);
+  s << value << " does not fit in the setting it fills (" << lowest << " .. " << highest << ")";
+  throw ConfigError("", params.instance(), key, s.str());
+}
+
+}  // namespace strata::detail
