@@ -60,73 +60,68 @@ ParamSpec& ParamSpec::describe(std::string text) {
   return *this;
 }
 
-ParamSpec& ParamSchema::add(ParamSpec spec) {
-  if (find(spec.name)) throw Error("parameter '" + spec.name + "' declared twice in a schema");
-  specs_.push_back(std::move(spec));
+ParamSpec& ParamSchema::add(const std::string& name, ParamType type) {
+  if (find(name)) throw Error("parameter '" + name + "' declared twice in a schema");
+  specs_.push_back(ParamSpec{});
+  specs_.back().name = name;
+  specs_.back().type = type;
   return specs_.back();
 }
 
-ParamSpec& ParamSchema::addKey(const std::string& name, ParamType type) {
-  ParamSpec spec;
-  spec.name = name;
-  spec.type = type;
-  return add(std::move(spec));
-}
-
 ParamSpec& ParamSchema::boolean(const std::string& name, bool def) {
-  auto& s = addKey(name, ParamType::Bool);
+  auto& s = add(name, ParamType::Bool);
   s.defaultValue = def ? "true" : "false";
   return s;
 }
 ParamSpec& ParamSchema::integer(const std::string& name, long long def) {
-  auto& s = addKey(name, ParamType::Int);
+  auto& s = add(name, ParamType::Int);
   s.defaultValue = std::to_string(def);
   return s;
 }
 ParamSpec& ParamSchema::real(const std::string& name, double def) {
-  auto& s = addKey(name, ParamType::Real);
+  auto& s = add(name, ParamType::Real);
   s.defaultValue = formatNumber(def);
   return s;
 }
 ParamSpec& ParamSchema::string(const std::string& name, const std::string& def) {
-  auto& s = addKey(name, ParamType::String);
+  auto& s = add(name, ParamType::String);
   s.defaultValue = def;
   return s;
 }
 ParamSpec& ParamSchema::choice(const std::string& name, const std::string& def,
                                std::vector<std::string> choices) {
-  auto& s = addKey(name, ParamType::Choice);
+  auto& s = add(name, ParamType::Choice);
   s.defaultValue = def;
   s.choices = std::move(choices);
   return s;
 }
 ParamSpec& ParamSchema::path(const std::string& name, const std::string& def) {
-  auto& s = addKey(name, ParamType::Path);
+  auto& s = add(name, ParamType::Path);
   s.defaultValue = def;
   return s;
 }
 ParamSpec& ParamSchema::labels(const std::string& name, const std::string& def) {
-  auto& s = addKey(name, ParamType::Labels);
+  auto& s = add(name, ParamType::Labels);
   s.defaultValue = def;
   return s;
 }
 ParamSpec& ParamSchema::pose2d(const std::string& name, const std::string& def) {
-  auto& s = addKey(name, ParamType::Pose2D);
+  auto& s = add(name, ParamType::Pose2D);
   s.defaultValue = def;
   return s;
 }
 ParamSpec& ParamSchema::pose3d(const std::string& name, const std::string& def) {
-  auto& s = addKey(name, ParamType::Pose3D);
+  auto& s = add(name, ParamType::Pose3D);
   s.defaultValue = def;
   return s;
 }
 ParamSpec& ParamSchema::outputName(const std::string& name, const std::string& def) {
-  auto& s = addKey(name, ParamType::OutputName);
+  auto& s = add(name, ParamType::OutputName);
   s.defaultValue = def;
   return s;
 }
 ParamSpec& ParamSchema::required(const std::string& name, ParamType type) {
-  auto& s = addKey(name, type);
+  auto& s = add(name, type);
   s.required = true;
   return s;
 }

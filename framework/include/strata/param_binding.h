@@ -274,7 +274,9 @@ class ParamBinding {
       ParamSpec spec = e.spec;
       if (e.check) e.check(spec);
       if (!spec.required) spec.defaultValue = e.defaultText(defaults);
-      schema.add(std::move(spec));
+      // The schema appends a key by its type (refusing a name declared twice); the binding's
+      // spec then replaces the new entry whole.
+      schema.required(spec.name, spec.type) = std::move(spec);
     }
   }
 

@@ -75,15 +75,12 @@ class ParamSchema {
   ParamSpec& outputName(const std::string& name, const std::string& def);
   /// A parameter with no default that the config must give.
   ParamSpec& required(const std::string& name, ParamType type);
-  /// Append a spec described in full (ParamBinding::declare()); throws strata::Error when its
-  /// name is declared already.
-  ParamSpec& add(ParamSpec spec);
 
   const std::vector<ParamSpec>& specs() const { return specs_; }
   const ParamSpec* find(const std::string& name) const;
 
  private:
-  ParamSpec& addKey(const std::string& name, ParamType type);
+  ParamSpec& add(const std::string& name, ParamType type);
   std::vector<ParamSpec> specs_;
 };
 
