@@ -8,7 +8,8 @@ find_package(Eigen3 REQUIRED NO_MODULE)
 set(network_slam_sources
   scan.cpp reference_scan.cpp match_quality.cpp point_alignment.cpp match_covariance.cpp
   idc_matcher.cpp cicp_matcher.cpp pose_graph.cpp lu_milios_solver.cpp make_solver.cpp
-  correlative_matcher.cpp ridge.cpp network_slam.cpp graph_image.cpp options.cpp)
+  correlative_matcher.cpp ridge.cpp network_slam.cpp graph_image.cpp options.cpp
+  scan_params.cpp idc_matcher_params.cpp cicp_matcher_params.cpp network_slam_params.cpp)
 set(network_slam_libraries mrpt::slam mrpt::maps mrpt::obs mrpt::graphs mrpt::img Eigen3::Eigen
   strata::framework)
 if(mrpt-graphslam_FOUND)

@@ -14,14 +14,20 @@
 
 namespace strata::network_slam {
 
+/// CICP's settings as the plugin's defaults set them (MRPT's for the keys the plugin does not
+/// expose; its quality figure is skipped: the match quality is computed as for IDC).
+mrpt::slam::CICP::TConfigParams defaultCicpParams();
+
+/// The initializers are the plugin's defaults (cicp_matcher_params.cpp). `minPairs`,
+/// `inlierDistance` and `minSigma` are IDC's (the plugin copies them: one key each).
 struct CicpOptions {
-  mrpt::slam::CICP::TConfigParams icp;  ///< passed to CICP as is
-  std::size_t minPairs = 0;             ///< fewer inlier pairs: the match fails
+  mrpt::slam::CICP::TConfigParams icp = defaultCicpParams();  ///< passed to CICP as is
+  std::size_t minPairs = 20;  ///< fewer inlier pairs: the match fails
   /// m: the reference polyline is sampled this densely for CICP (0 = its points only).
-  double fillSpacing = 0;
-  double fillMaxGap = 0;      ///< m: gaps up to this long are filled
-  double inlierDistance = 0;  ///< m, for the quality figures
-  double minSigma = 0;        ///< m: floor of the residual standard deviation
+  double fillSpacing = 0.05;
+  double fillMaxGap = 5.0;      ///< m: gaps up to this long are filled
+  double inlierDistance = 0.1;  ///< m, for the quality figures
+  double minSigma = 0.01;       ///< m: floor of the residual standard deviation
 };
 
 class CicpMatcher : public ScanMatcher {

@@ -18,6 +18,7 @@
 
 #include "scan.h"
 
+#include <mrpt/core/bits_math.h>
 #include <mrpt/poses/CPose2D.h>
 
 #include <Eigen/Core>
@@ -28,20 +29,22 @@
 namespace strata::network_slam {
 
 /// Every setting of the correlative search (defaults live in the plugin schema).
+/// The initializers are network_slam's defaults (network_slam_params.cpp, keys wide_*).
 struct CorrelativeOptions {
-  double searchXY = 0;        ///< m, half-width of the translation window (x and y)
-  double searchAngle = 0;     ///< rad, half-width of the heading window
-  double angleStep = 0;       ///< rad between headings tried
-  double resolution = 0;      ///< m, fine grid cell = translation step
-  double coarseStep = 0;      ///< m, side of a block of translations bounded at once
-  double sigma = 0;           ///< m, standard deviation of the likelihood field
-  double maxRange = 0;        ///< m, new-scan points farther from their robot are not used
-  double pointSpacing = 0;    ///< m, new-scan points closer than this to the last one kept: dropped
-  double peakSeparation = 0;  ///< m, a competing peak is at least this far from the best
+  double searchXY = 4;                       ///< m, half-width of the translation window (x and y)
+  double searchAngle = mrpt::DEG2RAD(16.0);  ///< rad, half-width of the heading window
+  double angleStep = mrpt::DEG2RAD(0.5);     ///< rad between headings tried
+  double resolution = 0.05;                  ///< m, fine grid cell = translation step
+  double coarseStep = 0.4;                   ///< m, side of a block of translations bounded at once
+  double sigma = 0.1;                        ///< m, standard deviation of the likelihood field
+  double maxRange = 15;       ///< m, new-scan points farther from their robot are not used
+  double pointSpacing = 0.2;  ///< m, new-scan points closer than this to the last one kept: dropped
+  double peakSeparation = 1.0;  ///< m, a competing peak is at least this far from the best
   /// The search stops when no unevaluated block can score above this fraction of the best
-  /// (blocks below cannot change the distinctness test at that ratio).
-  double boundRatio = 0;
-  std::size_t maxBlocks = 0;  ///< fine-evaluated blocks at most (then: `complete` is false)
+  /// (blocks below cannot change the distinctness test at that ratio; the plugin sets it to
+  /// WideLoopOptions::maxPeakRatio).
+  double boundRatio = 0.85;
+  std::size_t maxBlocks = 3000;  ///< fine-evaluated blocks at most (then: `complete` is false)
 };
 
 struct CorrelativeResult {

@@ -25,11 +25,12 @@ class GraphSolver {
 
 enum class SolverKind { LuMilios, MrptSpa };
 
+/// The initializers are the plugin's defaults (network_slam_params.cpp).
 struct SolverOptions {
   SolverKind kind = SolverKind::LuMilios;
-  unsigned maxIterations = 0;  ///< per solve after a loop closure
+  unsigned maxIterations = 10;  ///< per solve after a loop closure
   /// Stop when no node moves more than this (m, and rad for the heading) in an iteration.
-  double tolerance = 0;
+  double tolerance = 1e-3;
 };
 
 /// True when the library was built with MRPT's graph SLAM (libmrpt-graphslam-dev).

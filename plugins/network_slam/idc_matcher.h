@@ -20,23 +20,25 @@
 
 #include "scan_matcher.h"
 
+#include <mrpt/core/bits_math.h>
+
 namespace strata::network_slam {
 
-/// Every setting of IDC (defaults live in the plugin schema).
+/// Every setting of IDC; the initializers are the plugin's defaults (idc_matcher_params.cpp).
 struct IdcOptions {
-  unsigned maxIterations = 0;      ///< IDC iterations (both rules)
-  double initialWindow = 0;        ///< rad, B_w(0)
-  double minWindow = 0;            ///< rad, B_min
-  double decay = 0;                ///< a: per-iteration exponent of the window and distance
-  double initialPairDistance = 0;  ///< m, D(0)
-  double minPairDistance = 0;      ///< m, D_min
-  std::size_t minPairs = 0;        ///< fewer closest-point pairs: the match fails
-  double stopTranslation = 0;      ///< m: an iteration moving less (and turning less) stops
-  double stopRotation = 0;         ///< rad
-  unsigned finalClosestPointIterations = 0;  ///< polishing iterations (0 = none)
-  bool rejectFreeEnds = false;  ///< drop closest-point pairs at a free end of the polyline
-  double inlierDistance = 0;    ///< m: quality and covariance pairs are those within this
-  double minSigma = 0;          ///< m: floor of the residual standard deviation (covariance)
+  unsigned maxIterations = 60;                 ///< IDC iterations (both rules)
+  double initialWindow = mrpt::DEG2RAD(20.0);  ///< rad, B_w(0)
+  double minWindow = mrpt::DEG2RAD(1.0);       ///< rad, B_min
+  double decay = 0.2;                          ///< a: per-iteration exponent of window and distance
+  double initialPairDistance = 1.5;            ///< m, D(0)
+  double minPairDistance = 0.1;                ///< m, D_min
+  std::size_t minPairs = 20;                   ///< fewer closest-point pairs: the match fails
+  double stopTranslation = 1e-4;  ///< m: an iteration moving less (and turning less) stops
+  double stopRotation = mrpt::DEG2RAD(0.005);  ///< rad
+  unsigned finalClosestPointIterations = 10;   ///< polishing iterations (0 = none)
+  bool rejectFreeEnds = true;   ///< drop closest-point pairs at a free end of the polyline
+  double inlierDistance = 0.1;  ///< m: quality and covariance pairs are those within this
+  double minSigma = 0.01;       ///< m: floor of the residual standard deviation (covariance)
 };
 
 class IdcMatcher : public ScanMatcher {

@@ -28,6 +28,7 @@
 #include "reference_scan.h"
 #include "scan_matcher.h"
 
+#include <mrpt/core/bits_math.h>
 #include <mrpt/poses/CPose2D.h>
 
 #include <cstddef>
@@ -45,11 +46,11 @@ enum class NodePolicy {
 
 /// Standard deviations of the odometry between two nodes, growing with the motion.
 struct OdometryModel {
-  double sigmaXY = 0;            ///< m, constant part
-  double sigmaXYPerMetre = 0;    ///< m per m travelled
-  double sigmaPhi = 0;           ///< rad, constant part
-  double sigmaPhiPerMetre = 0;   ///< rad per m travelled
-  double sigmaPhiPerRadian = 0;  ///< rad per rad turned
+  double sigmaXY = 0.02;                         ///< m, constant part
+  double sigmaXYPerMetre = 0.1;                  ///< m per m travelled
+  double sigmaPhi = mrpt::DEG2RAD(1.0);          ///< rad, constant part
+  double sigmaPhiPerMetre = mrpt::DEG2RAD(2.0);  ///< rad per m travelled
+  double sigmaPhiPerRadian = 0.1;                ///< rad per rad turned
 };
 
 /// When a match is used.
@@ -75,31 +76,32 @@ struct MatchAcceptance {
 /// the standard deviation along it), so that the heading and the offset across come from the
 /// closure and the position along it from the chain.
 struct WideLoopOptions {
-  bool enabled = false;
+  bool enabled = true;  ///< the plugin clears it when SlamOptions::loopClosure is off
   /// m: a candidate is uncertain when the shortest chain of network edges from the new node to
   /// it (each edge counted by its length; a loop closure links distant times over a short
   /// distance) is at least this long.
-  double minDrift = 0;
-  double candidateRadius = 0;     ///< m: uncertain candidates within this of the new node
-  std::size_t maxCandidates = 0;  ///< nearest uncertain candidates searched per node
+  double minDrift = 20;
+  double candidateRadius = 8;     ///< m: uncertain candidates within this of the new node
+  std::size_t maxCandidates = 1;  ///< nearest uncertain candidates searched per node
   std::size_t everyNodes = 1;     ///< at most one node in this many searches
-  std::size_t submapNodes = 0;    ///< nodes on each side of the candidate in its submap
-  double submapRadius = 0;        ///< m: submap nodes within this of the candidate
-  double sampleStep = 0;          ///< m between submap samples along the scan polylines
-  double minScore = 0;            ///< least correlative score of the peak (0..1)
+  std::size_t submapNodes = 5;    ///< nodes on each side of the candidate in its submap
+  double submapRadius = 5;        ///< m: submap nodes within this of the candidate
+  double sampleStep = 0.05;       ///< m between submap samples along the scan polylines
+  double minScore = 0.3;          ///< least correlative score of the peak (0..1)
   /// A peak is distinct when the best pose at least search.peakSeparation away scores below
   /// this fraction of it (long corridors: a false alignment scores almost as high).
-  double maxPeakRatio = 0;
+  double maxPeakRatio = 0.85;
   /// A wide closure is only used when another one found within this many nodes agrees with it
   /// (0: no confirmation needed).
-  std::size_t confirmNodes = 0;
-  double confirmDistance = 0;     ///< m: largest disagreement of the two closures
-  double confirmAngle = 0;        ///< rad
-  double maxRefinement = 0;       ///< m: the matcher's result may move this far from the peak
-  double maxRefinementAngle = 0;  ///< rad
-  bool ridgeClosures = false;     ///< use peaks ambiguous along one direction (see above)
-  double ridgeMaxWidth = 0;       ///< m: largest rms spread of the plausible poses across it
-  double ridgeMaxAngle = 0;       ///< rad: largest rms heading spread of the plausible poses
+  std::size_t confirmNodes = 6;
+  double confirmDistance = 0.3;              ///< m: largest disagreement of the two closures
+  double confirmAngle = mrpt::DEG2RAD(2.0);  ///< rad
+  double maxRefinement = 0.3;  ///< m: the matcher's result may move this far from the peak
+  double maxRefinementAngle = mrpt::DEG2RAD(3.0);  ///< rad
+  bool ridgeClosures = true;    ///< use peaks ambiguous along one direction (see above)
+  double ridgeMaxWidth = 0.25;  ///< m: largest rms spread of the plausible poses across it
+  double ridgeMaxAngle =
+      mrpt::DEG2RAD(3.0);  ///< rad: largest rms heading spread of the plausible poses
   /// A ridge peak the scan matcher cannot refine (too few pairs with the nearest submap node's
   /// scan) is used at the search's pose, with the plausible poses' spread and the search's cells
   /// as its covariance.
@@ -107,31 +109,34 @@ struct WideLoopOptions {
   CorrelativeOptions search;
 };
 
-/// Every setting of the SLAM (defaults live in the plugin schema).
+/// Every setting of the SLAM; the initializers are the plugin's defaults (network_slam_params.cpp).
 struct SlamOptions {
   NodePolicy nodePolicy = NodePolicy::Distance;
-  double nodeDistance = 0;        ///< m (NodePolicy::Distance)
-  double nodeAngle = 0;           ///< rad (NodePolicy::Distance)
-  std::size_t minScanPoints = 0;  ///< scans with fewer points are not used
+  double nodeDistance = 0.5;               ///< m (NodePolicy::Distance)
+  double nodeAngle = mrpt::DEG2RAD(20.0);  ///< rad (NodePolicy::Distance)
+  /// Scans with fewer points are not used (the plugin raises it to the matcher's minPairs).
+  std::size_t minScanPoints = 20;
 
-  MatchAcceptance sequential;  ///< frame-to-node and recent-node matches
-  MatchAcceptance loop;        ///< loop-closure matches
+  /// Frame-to-node and recent-node matches.
+  MatchAcceptance sequential{0.5, 0.1, 0.5, mrpt::DEG2RAD(20.0)};
+  /// Loop-closure matches.
+  MatchAcceptance loop{0.5, 0.05, 4, mrpt::DEG2RAD(30.0)};
   /// The matcher covariance is multiplied by this before it becomes an edge's (pairs of points
   /// are not independent, so the raw covariance is optimistic).
-  double scanCovarianceScale = 1;
+  double scanCovarianceScale = 10;
   bool odometryEdges = true;
   OdometryModel odometry;
 
-  std::size_t neighbourNodes = 0;  ///< recent nodes (before the previous one) matched too
-  double neighbourRadius = 0;      ///< m
-  double neighbourMaxAngle = 0;    ///< rad, heading difference for overlap
+  std::size_t neighbourNodes = 3;  ///< recent nodes (before the previous one) matched too
+  double neighbourRadius = 3;      ///< m
+  double neighbourMaxAngle = mrpt::DEG2RAD(60.0);  ///< rad, heading difference for overlap
 
   bool loopClosure = true;
-  double loopRadius = 0;              ///< m: candidates within this of the new node's estimate
+  double loopRadius = 6;              ///< m: candidates within this of the new node's estimate
   double loopMinTravel = 0;           ///< m of path between a candidate and the new node
-  std::size_t loopMaxCandidates = 0;  ///< nearest candidates tried per node
-  double loopMaxAngle = 0;            ///< rad, heading difference for overlap
-  std::size_t loopMinNodeGap = 0;     ///< candidates are at least this many nodes back
+  std::size_t loopMaxCandidates = 3;  ///< nearest candidates tried per node
+  double loopMaxAngle = mrpt::DEG2RAD(60.0);  ///< rad, heading difference for overlap
+  std::size_t loopMinNodeGap = 10;            ///< candidates are at least this many nodes back
 
   WideLoopOptions wide;
 
@@ -139,10 +144,10 @@ struct SlamOptions {
   /// A loop closure whose match moves the new node this much (m, or rad) from the network's
   /// prediction solves the network at once; smaller ones (a loop kept closed while the robot
   /// drives along known ground) wait until `optimiseEveryNodes` nodes have passed.
-  double optimiseMinCorrection = 0;
-  double optimiseMinCorrectionAngle = 0;
-  std::size_t optimiseEveryNodes = 1;
-  unsigned finalIterations = 0;  ///< iterations of the last solve in finalize() (0: none)
+  double optimiseMinCorrection = 0.05;
+  double optimiseMinCorrectionAngle = mrpt::DEG2RAD(0.5);
+  std::size_t optimiseEveryNodes = 10;
+  unsigned finalIterations = 50;  ///< iterations of the last solve in finalize() (0: none)
   mrpt::poses::CPose2D initialPose;
 };
 

@@ -1,6 +1,8 @@
 /// @file options.h
-/// The parameters of `network_slam` (the schema, the only place defaults live) and the core
-/// objects built from them.
+/// The parameters of `network_slam`, composed from the groups of its components
+/// (scan_params.h, idc_matcher_params.h, cicp_matcher_params.h, network_slam_params.h; defaults
+/// in the components' option structs), the rules across groups, and the core objects built
+/// from them.
 #pragma once
 
 #include "cicp_matcher.h"
@@ -26,7 +28,7 @@ struct Options {
   CicpOptions cicp;
   SlamOptions slam;
   bool graphPng = true;
-  double pngPixelsPerMetre = 0;
+  double pngPixelsPerMetre = 20;
   bool pngScans = true;
 };
 

@@ -29,17 +29,18 @@ struct Scan2D {
   bool empty() const { return points.empty(); }
 };
 
-/// Which returns of a range scan become points, and how the polyline is built.
+/// Which returns of a range scan become points, and how the polyline is built. The initializers
+/// are the plugin's defaults (scan_params.cpp binds each member to its key).
 struct ScanFilter {
-  double minRange = 0;  ///< m; shorter returns are dropped
-  double maxRange = 0;  ///< m; longer returns are dropped (also at or beyond the scan's maxRange)
+  double minRange = 0.05;  ///< m; shorter returns are dropped
+  double maxRange = 40;  ///< m; longer returns are dropped (also at or beyond the scan's maxRange)
   /// m; a point closer than this to the previously kept point is dropped (0 = keep all).
-  double pointSpacing = 0;
+  double pointSpacing = 0.02;
   /// Two consecutive kept points are joined when their distance is at most
   /// `maxJoinDistance + joinRangeFactor * range` (range of the nearer point): a fixed part for
   /// the noise and a part growing with the beam spacing at that range.
-  double maxJoinDistance = 0;  ///< m
-  double joinRangeFactor = 0;  ///< m per m of range
+  double maxJoinDistance = 0.1;   ///< m
+  double joinRangeFactor = 0.05;  ///< m per m of range
   /// Invalid rays that may lie between two joined points of a range scan (0: none); across g of
   /// them the range-proportional part is (g + 1) joinRangeFactor.
   std::size_t maxJoinGap = 0;
