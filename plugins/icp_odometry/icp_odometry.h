@@ -6,6 +6,7 @@
 /// first scan). Poses are robot (base) poses; scans are placed with their own `sensorPose`.
 #pragma once
 
+#include <mrpt/core/bits_math.h>
 #include <mrpt/maps/CSimplePointsMap.h>
 #include <mrpt/obs/CObservation2DRangeScan.h>
 #include <mrpt/poses/CPose2D.h>
@@ -24,42 +25,46 @@ namespace strata::icp_odometry {
 /// How the pose is predicted for a scan that comes without an odometry increment.
 enum class NoOdometryPrediction { ConstantVelocity, Identity };
 
-/// Every setting of the odometry. No defaults here: they live in the plugin schema
-/// (`schema()` in options.h); `defaultOptions()` returns them.
+/// CICP's settings as the plugin's defaults set them (MRPT's for the keys the plugin does not
+/// expose; the covariance and the quality figure are skipped: they are not used).
+mrpt::slam::CICP::TConfigParams defaultCicpParams();
+
+/// Every setting of the odometry. The initializers are the plugin's defaults (tracking_params.cpp
+/// and cicp_params.cpp bind each member to its key).
 struct Options {
   /// Passed to CICP as is (algorithm, thresholds, ALFA, iterations, decimation, kernel, LM).
-  mrpt::slam::CICP::TConfigParams icp;
+  mrpt::slam::CICP::TConfigParams icp = defaultCicpParams();
 
-  double minRange = 0;          ///< m; shorter returns are dropped (robot body, dust)
-  double maxRange = 0;          ///< m; longer returns are dropped (also beyond the scan's maxRange)
-  double pointSpacing = 0;      ///< m; consecutive scan points closer than this are merged
-  double keyframeDistance = 0;  ///< m travelled since the last keyframe to add one
-  double keyframeAngle = 0;     ///< rad turned since the last keyframe to add one
-  std::size_t localMapKeyframes = 0;  ///< keyframes in the sliding-window local map
+  double minRange = 0.05;      ///< m; shorter returns are dropped (robot body, dust)
+  double maxRange = 30;        ///< m; longer returns are dropped (also beyond the scan's maxRange)
+  double pointSpacing = 0.05;  ///< m; consecutive scan points closer than this are merged
+  double keyframeDistance = 0.4;               ///< m travelled since the last keyframe to add one
+  double keyframeAngle = mrpt::DEG2RAD(10.0);  ///< rad turned since the last keyframe to add one
+  std::size_t localMapKeyframes = 60;          ///< keyframes in the sliding-window local map
   /// m; the local map keeps one point (the centroid) per square cell of this size (0 = all
   /// keyframe points).
-  double mapVoxelSize = 0;
-  double minGoodness = 0;  ///< CICP goodness (fraction of matched points) to accept a match
-  double maxCorrectionDistance = 0;  ///< m; reject a match this far from the prediction
-  double maxCorrectionAngle = 0;     ///< rad; reject a match turned this far from the prediction
-  std::size_t minScanPoints = 0;     ///< scans with fewer valid points are not matched
+  double mapVoxelSize = 0.08;
+  double minGoodness = 0.6;  ///< CICP goodness (fraction of matched points) to accept a match
+  double maxCorrectionDistance = 0.5;  ///< m; reject a match this far from the prediction
+  double maxCorrectionAngle = mrpt::DEG2RAD(15.0);  ///< rad; reject a match turned this far
+  std::size_t minScanPoints = 20;  ///< scans with fewer valid points are not matched
   /// When the match from the odometry prior is rejected, retry from the constant-velocity and
   /// the no-motion priors and from the prediction turned by ±k·retryHeadingStep
   /// (k = 1..retryHeadingCount); keep the accepted result with the highest goodness.
-  bool retryPriors = false;
-  double retryHeadingStep = 0;  ///< rad
+  bool retryPriors = true;
+  double retryHeadingStep = mrpt::DEG2RAD(5.0);  ///< rad
   /// Also retry when the odometry-prior match is accepted with a goodness below this (a match
   /// trapped in a local minimum matches fewer points than the right one).
   double retryBelowGoodness = 0;
-  std::size_t retryHeadingCount = 0;
+  std::size_t retryHeadingCount = 2;
   /// Consecutive rejected matches after which the local map restarts from the current scan
   /// (0 = never).
-  std::size_t resetAfterFailures = 0;
+  std::size_t resetAfterFailures = 10;
   /// Skip ICP (dead-reckon) on a scan whose odometry increment, and the previous frame's, are
   /// within stationaryDistance / stationaryAngle: the robot stands still.
-  bool skipWhenStationary = false;
-  double stationaryDistance = 0;  ///< m
-  double stationaryAngle = 0;     ///< rad
+  bool skipWhenStationary = true;
+  double stationaryDistance = 0.001;             ///< m
+  double stationaryAngle = mrpt::DEG2RAD(0.05);  ///< rad
   NoOdometryPrediction noOdometry = NoOdometryPrediction::ConstantVelocity;
   mrpt::poses::CPose2D initialPose;  ///< world pose of the robot at the first scan
 };

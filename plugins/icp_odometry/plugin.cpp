@@ -13,13 +13,13 @@ namespace strata::icp_odometry {
 strata::ParamSchema IcpOdometryLocalizer::schema() { return icp_odometry::schema(); }
 
 void IcpOdometryLocalizer::configure(const strata::Params& params) {
-  const Options options = optionsFromParams(params);
+  const Settings settings = settingsFromParams(params);
   try {
-    core_ = std::make_unique<IcpOdometry>(options);
+    core_ = std::make_unique<IcpOdometry>(settings.odometry);
   } catch (const std::invalid_argument& e) {
     throw ConfigError(context().configFile, params.instance(), "", e.what());
   }
-  scanLabel_ = params.getString("scan_label");
+  scanLabel_ = settings.scanLabel;
 }
 
 void IcpOdometryLocalizer::process(strata::Frame& frame) {
