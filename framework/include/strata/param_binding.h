@@ -140,6 +140,18 @@ class ParamBinding {
         [member, key](const Params& p, T& t) { t.*member = static_cast<Real>(p.getReal(key)); });
   }
 
+  /// A real key filling what a member pointer cannot name (an array element, several members):
+  /// `get(const T&) -> double` gives the default from T{}, `set(T&, double)` stores a value.
+  template <class Get, class Set>
+  ParamBinding& real(const std::string& key, Get get, Set set) {
+    static_assert(
+        std::is_invocable_r_v<double, Get, const T&> && std::is_invocable_v<Set, T&, double>,
+        "real(key, get, set): get(const T&) -> double, set(T&, double)");
+    return add(
+        key, ParamType::Real, [get](const T& t) { return detail::formatParamReal(get(t)); },
+        [set, key](const Params& p, T& t) { set(t, p.getReal(key)); });
+  }
+
   /// An angle: degrees in the INI (and the docs' default), radians in the member. Declare the
   /// unit ("deg", "deg/m") with unitIs(); the range is in degrees.
   ParamBinding& angle(const std::string& key, double T::*member) {

@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
 #include <cstdint>
 
@@ -262,4 +263,26 @@ TEST(ParamBinding, AppendComposesBindingsOfOneStructInOrder) {
   const auto second = ParamBinding<Limits>().real("b", &Limits::gain);
   first.append(second);
   EXPECT_EQ(first.keys(), (std::vector<std::string>{"a", "b"}));
+}
+
+namespace {
+struct Layers {
+  std::array<double, 4> sigma{4, 6, 6, 6};
+};
+}  // namespace
+
+TEST(ParamBinding, AnAccessorPairFillsWhatAMemberPointerCannotName) {
+  const auto b = ParamBinding<Layers>()
+                     .real(
+                         "sigma_layer0", [](const Layers& l) { return l.sigma[0]; },
+                         [](Layers& l, double v) { l.sigma[0] = v; })
+                     .real(
+                         "sigma", [](const Layers& l) { return l.sigma[1]; },
+                         [](Layers& l, double v) { l.sigma[1] = l.sigma[2] = l.sigma[3] = v; });
+  ParamSchema s;
+  b.declare(s);
+  EXPECT_EQ(*s.find("sigma_layer0")->defaultValue, "4");
+  EXPECT_EQ(*s.find("sigma")->defaultValue, "6");
+  const Layers l = b.read(resolveParams(s, {{"sigma", "2.5"}}, "sec", "cfg.ini", ""));
+  EXPECT_EQ(l.sigma, (std::array<double, 4>{4, 2.5, 2.5, 2.5}));
 }
