@@ -8,6 +8,6 @@ strata_add_core(layered_contours
 target_include_directories(strata_layered_contours_core PUBLIC ${OpenCV_INCLUDE_DIRS})
 target_compile_options(strata_layered_contours_core PRIVATE -Wall -Wextra)
 
-strata_add_plugin(layered_contours SOURCES plugin.cpp
+strata_add_plugin(layered_contours SOURCES plugin.cpp contour_params.cpp
   LIBRARIES strata_layered_contours_core opencv_imgcodecs mrpt::maps)
 target_compile_options(strata_layered_contours PRIVATE -Wall -Wextra)

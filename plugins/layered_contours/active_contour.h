@@ -30,7 +30,7 @@ struct AcmOptions {
   /// Pixels per unit of eq. 8's D_1 (and of betweenRange): 1 = pixels; 0.2 = centimetres with
   /// 5 cm pixels (the paper does not say; the default: centimetres, see README).
   double betweenUnit = 0.2;
-  std::size_t maxRounds = 10000;  ///< safety stop of each minimisation (not in the paper)
+  std::size_t maxRounds = 2000;  ///< safety stop of each minimisation (not in the paper)
 };
 
 /// A layer's contour: chains of control points (pixel coordinates), each a polyline.

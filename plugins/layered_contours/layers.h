@@ -82,8 +82,8 @@ struct LayerOptions {
   /// leave pores, e.g. in a desk top (not in the paper; 100 cells = 0.25 m2, less than the
   /// footprint of a 30 cm radius robot).
   int minHoleCells = 100;
-  double gridOccupied = 0.65;  ///< LRF grid: p(occupied) >= this is an obstacle cell (layer 0)
-  double gridFree = 0.35;      ///< LRF grid: p(occupied) <= this is free space
+  double gridOccupied = 0.6;  ///< LRF grid: p(occupied) >= this is an obstacle cell (layer 0)
+  double gridFree = 0.4;      ///< LRF grid: p(occupied) <= this is free space
   std::array<double, kLayers> sigma{4.0, 6.0, 6.0, 6.0};  ///< eq. 7 sigma per layer, pixels
   GaussianScale gaussianScale = GaussianScale::UnitSum;
   ExternalImage externalImage = ExternalImage::Visible;

@@ -1,6 +1,7 @@
 # Unit tests of the core and the plugin glue (no plugin library loaded, no data files).
 strata_add_test(test_layered_contours
   SOURCES test_layered_contours.cpp ${PROJECT_SOURCE_DIR}/plugins/layered_contours/plugin.cpp
+    ${PROJECT_SOURCE_DIR}/plugins/layered_contours/contour_params.cpp
   LIBRARIES strata_layered_contours_core strata::framework opencv_imgcodecs mrpt::maps
   LABELS unit)
 
