@@ -6,7 +6,7 @@ find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
 
 strata_add_core(model_localizer
   SOURCES model_files.cpp geometry_matching.cpp texture_matching.cpp localizer_core.cpp
-          observations.cpp
+          observations.cpp localizer_params.cpp
   LIBRARIES strata::framework mrpt::obs mrpt::img mrpt::poses ${OpenCV_LIBS})
 target_include_directories(strata_model_localizer_core PUBLIC ${OpenCV_INCLUDE_DIRS})
 target_compile_options(strata_model_localizer_core PRIVATE -Wall -Wextra)

@@ -1,5 +1,6 @@
 #include "plugin.h"
 
+#include "localizer_params.h"
 #include "observations.h"
 
 #include <strata/camera_models.h>
@@ -20,157 +21,40 @@ namespace strata::model_localizer {
 
 ParamSchema ModelLocalizer::schema() {
   ParamSchema s;
-  s.required("model_dir", ParamType::Path)
-      .describe(
-          "output folder of the textured_model instance: segments.csv, textures/, "
-          "candidates.tum");
-  s.string("candidates", "all")
-      .describe(
-          "candidate points used: 'all' of candidates.tum, or a count N (every n-th, "
-          "e.g. 50 of 100; Table I)");
-  s.integer("kept", 20)
-      .min(1)
-      .describe(
-          "candidates kept after the geometry matching for the texture matching (Table I: 5-20)");
-  s.real("kept_separation", 0.0)
-      .unitIs("m")
-      .range(0, 20)
-      .describe("kept candidates are at least this far apart (0: the plain best k, as the paper)");
-  s.integer("local_frames", 10)
-      .min(1)
-      .describe("consecutive frames forming the local 3D map (Sec. VII: 10)");
-  s.integer("angular_bins", 360)
-      .range(8, 7200)
-      .describe("angular bins of the distance distributions over 360 deg (orientation step)");
-  s.real("max_distance", 3.0)
-      .unitIs("m")
-      .range(0.1, 50)
-      .describe("segments and local points within this distance of the robot (Sec. VII: 3 m)");
-  s.real("layer1_min", 0.60)
-      .unitIs("m")
-      .describe("bottom of layer 1; below is layer 0, the LRF's (Sec. IV-A: 60 cm)");
-  s.real("layer2_min", 0.85).unitIs("m").describe("bottom of layer 2 (Sec. IV-A: 85 cm)");
-  s.real("layer3_min", 1.20).unitIs("m").describe("bottom of layer 3 (Sec. IV-A: 120 cm)");
-  s.real("layer3_max", 1.60).unitIs("m").describe("top of layer 3 (Sec. IV-A: 160 cm)");
-  s.real("min_point_range", 0.30)
-      .unitIs("m")
-      .min(0)
-      .describe("local points nearer to the robot centre are ignored (the robot itself)");
-  s.real("bin_quantile", 0.1)
-      .range(0, 1)
-      .describe(
-          "a local bin's distance is this quantile of its points' distances (0 = nearest point)");
-  s.real("bin_difference_cap", 0.6)
-      .unitIs("m")
-      .min(0)
-      .describe(
-          "each bin adds at most this much to the geometry SAD (objects the model lacks cost a "
-          "bounded amount); 0: the paper's plain SAD");
-  s.integer("min_points_per_bin", 1)
-      .min(1)
-      .describe("a local bin with fewer points counts as unobserved (left out of the SAD)");
-  s.real("texture_max_distance", 10.0)
-      .unitIs("m")
-      .min(0.1)
-      .describe("segments farther from the candidate are not projected into the panorama");
-  s.integer("texture_pixel_stride", 1)
-      .range(1, 16)
-      .describe("texture SAD on every n-th column and row of the panorama");
-  s.choice("texture_working_size", "64", {"16", "32", "64", "128", "256"})
-      .describe("textures are box-filtered to this side (texels) before matching");
-  s.real("texture_min_mapped_fraction", 0.02)
-      .range(0, 1)
-      .describe("candidates mapping less of the panorama get no texture score");
-  s.integer("orientation_hypotheses", 3)
-      .range(1, 36)
-      .describe(
-          "orientations per candidate tried by the texture matching: the best SAD shifts, "
-          "hypothesis_separation apart (1: the geometry's best only)");
-  s.real("hypothesis_separation", 30)
-      .unitIs("deg")
-      .range(1, 180)
-      .describe("minimum angle between two orientation hypotheses of a candidate");
-  s.real("texture_yaw_search", 12)
-      .unitIs("deg")
-      .range(0, 180)
-      .describe(
-          "each orientation hypothesis is searched +- this much by the texture SAD before the "
-          "comparison (0: the geometry's orientations only, the paper)");
-  s.real("texture_yaw_search_step", 3).unitIs("deg").range(0.1, 90).describe("step of that search");
-  s.integer("texture_yaw_search_stride", 3)
-      .range(1, 16)
-      .describe("that search compares every n-th pixel column and row");
-  s.integer("yaw_refine_bins", 3)
-      .range(0, 90)
-      .describe(
-          "the chosen candidate's orientation is refined by texture SAD over +- this many angular "
-          "bins, in half-bin steps (0: the geometry's orientation)");
-  s.real("correct_distance", 1.5)
-      .unitIs("m")
-      .min(0)
-      .describe(
-          "a test position is correct when the chosen candidate is this near (Sec. VII: 1.5 m)");
-  s.string("table_rows", "50/5, 50/10, 100/10, 100/20")
-      .describe("Table I rows as candidates/kept, evaluated from one run");
-  s.string("scan_label", "")
-      .describe("label of the LRF CObservation2DRangeScan (empty: the first)");
-  s.string("points_label", "OMNI_POINTS")
-      .describe("label of the omnistereo CObservation3DRangeScan (omnistereo_points' output)");
-  s.string("image_label", "")
-      .describe(
-          "label of the CObservationStereoImages whose leftImage is the upper panorama (empty: "
-          "first)");
-  s.integer("point_stride", 1).range(1, 64).describe("use every n-th omnistereo point");
-  s.boolean("use_lrf", true).describe("LRF points in layer 0 of the local map");
-  s.boolean("use_stereo", true).describe("omnistereo points in layers 1-3 of the local map");
-  s.boolean("use_texture", true)
-      .describe("texture matching after the geometry (false: the best geometry wins)");
+  localizerBinding().declare(s);
   return s;
 }
 
 void ModelLocalizer::configure(const Params& p) {
   const std::string& section = p.instance();
   const std::string& file = context().configFile;
-  LocalizerOptions o;
-  GeometryOptions& g = o.geometry;
-  g.bins = static_cast<int>(p.getInt("angular_bins"));
-  g.maxDistance = p.getReal("max_distance");
-  g.layerBounds[0] = p.getReal("layer1_min");
-  g.layerBounds[1] = p.getReal("layer2_min");
-  g.layerBounds[2] = p.getReal("layer3_min");
-  g.layerBounds[3] = p.getReal("layer3_max");
+  const LocalizerSettings settings = localizerBinding().read(p);
+  LocalizerOptions o = settings.core;
+  const GeometryOptions& g = o.geometry;
   for (int i = 0; i < 3; ++i)
     if (!(g.layerBounds[i] < g.layerBounds[i + 1]))
       throw ConfigError(file, section, "layer1_min",
                         "layer bounds must increase: layer1_min < layer2_min < layer3_min < "
                         "layer3_max");
-  g.minPointRange = p.getReal("min_point_range");
-  g.binQuantile = p.getReal("bin_quantile");
-  g.differenceCap = p.getReal("bin_difference_cap");
-  g.minPointsPerBin = static_cast<int>(p.getInt("min_points_per_bin"));
-  useLrf_ = p.getBool("use_lrf");
-  useStereo_ = p.getBool("use_stereo");
-  useTexture_ = p.getBool("use_texture");
+  useLrf_ = settings.useLrf;
+  useStereo_ = settings.useStereo;
+  useTexture_ = settings.useTexture;
   if (!useLrf_ && !useStereo_)
     throw ConfigError(file, section, "use_lrf", "use_lrf and use_stereo are both false");
-  o.texture.maxDistance = p.getReal("texture_max_distance");
-  o.texture.pixelStride = static_cast<int>(p.getInt("texture_pixel_stride"));
-  o.texture.minMappedFraction = p.getReal("texture_min_mapped_fraction");
-  o.texture.workingSize = std::stoi(p.getString("texture_working_size"));
-  correctDistance_ = p.getReal("correct_distance");
+  correctDistance_ = settings.correctDistance;
   try {
-    rows_ = parseTableRows(p.getString("table_rows"));
+    rows_ = parseTableRows(settings.tableRows);
   } catch (const std::invalid_argument& e) {
     throw ConfigError(file, section, "table_rows", e.what());
   }
 
   Model model;
-  model = loadModel(p.getPath("model_dir"));  // DataError naming the file and line
+  model = loadModel(settings.modelDir);  // DataError naming the file and line
   if (model.candidates.empty())
     throw DataError(joinPath(model.folder, "candidates.tum"), DataError::kNoRecord,
                     "no candidate point");
   const std::size_t total = model.candidates.size();
-  const std::string& cand = p.getString("candidates");
+  const std::string& cand = settings.candidates;
   if (cand == "all") {
     own_.candidates = total;
   } else {
@@ -184,25 +68,21 @@ void ModelLocalizer::configure(const Params& p) {
           std::to_string(*n) + " candidates asked, the model has " + std::to_string(total));
     own_.candidates = static_cast<std::size_t>(*n);
   }
-  own_.kept = static_cast<std::size_t>(p.getInt("kept"));
-  o.keptSeparation = p.getReal("kept_separation");
-  o.hypotheses = useTexture_ ? static_cast<int>(p.getInt("orientation_hypotheses")) : 1;
-  o.yawSearch = mrpt::DEG2RAD(p.getReal("texture_yaw_search"));
-  o.yawSearchStep = mrpt::DEG2RAD(p.getReal("texture_yaw_search_step"));
-  o.yawSearchStride = static_cast<int>(p.getInt("texture_yaw_search_stride"));
-  o.hypothesisSeparation = std::max(
-      1, static_cast<int>(std::lround(p.getReal("hypothesis_separation") / 360.0 * g.bins)));
+  own_.kept = static_cast<std::size_t>(settings.kept);
+  if (!useTexture_) o.hypotheses = 1;
+  o.hypothesisSeparation =
+      std::max(1, static_cast<int>(std::lround(settings.hypothesisSeparationDeg / 360.0 * g.bins)));
   if (useTexture_) {
     o.textureRows.push_back(own_);
     for (const TableRowSpec& r : rows_)
       if (r.candidates <= total) o.textureRows.push_back(r);
   }
-  scanLabel_ = p.getString("scan_label");
-  pointsLabel_ = p.getString("points_label");
-  imageLabel_ = p.getString("image_label");
-  pointStride_ = static_cast<int>(p.getInt("point_stride"));
-  yawRefineBins_ = static_cast<int>(p.getInt("yaw_refine_bins"));
-  localMap_ = LocalMapBuilder(static_cast<std::size_t>(p.getInt("local_frames")));
+  scanLabel_ = settings.scanLabel;
+  pointsLabel_ = settings.pointsLabel;
+  imageLabel_ = settings.imageLabel;
+  pointStride_ = settings.pointStride;
+  yawRefineBins_ = settings.yawRefineBins;
+  localMap_ = LocalMapBuilder(static_cast<std::size_t>(settings.localFrames));
   core_ = std::make_unique<ModelLocalizerCore>(std::move(model), std::move(o));
 }
 
