@@ -6,6 +6,7 @@ find_package(OpenCV REQUIRED COMPONENTS core imgproc calib3d imgcodecs)
 
 strata_add_core(omnistereo_points
   SOURCES disparity.cpp triangulation.cpp range_scan_output.cpp image_input.cpp debug_images.cpp
+          sensor_params.cpp
   LIBRARIES strata::framework mrpt::obs mrpt::img ${OpenCV_LIBS})
 target_include_directories(strata_omnistereo_points_core PUBLIC ${OpenCV_INCLUDE_DIRS})
 target_compile_options(strata_omnistereo_points_core PRIVATE -Wall -Wextra)

@@ -1,5 +1,7 @@
 #include "plugin.h"
 
+#include "sensor_params.h"
+
 #include "debug_images.h"
 #include "image_input.h"
 #include "range_scan_output.h"
@@ -23,153 +25,24 @@ namespace strata::omnistereo_points {
 
 ParamSchema OmniStereoPointsSensor::schema() {
   ParamSchema s;
-  // Input and output.
-  s.string("input_label", "")
-      .describe(
-          "Sensor label of the omnistereo pair (CObservationStereoImages, upper = left image, "
-          "lower = right image, rig as in camera_models.h); empty: the first such observation");
-  s.choice("missing_input", "skip", {"skip", "error"})
-      .describe("A frame without the stereo pair: skip it, or stop with a data error");
-  s.string("output_label", "OMNI_POINTS")
-      .describe("Sensor label of the CObservation3DRangeScan added to the frame");
-  s.real("range_units", 0.001)
-      .unitIs("m")
-      .range(1e-5, 1.0)
-      .describe("Metres per unit of the uint16 range image and of the sigma_range layer");
-  s.real("min_range", 0.0)
-      .unitIs("m")
-      .range(0, 1000)
-      .describe("Points nearer than this to the upper camera centre are dropped");
-  s.real("max_range", 0.0)
-      .unitIs("m")
-      .range(0, 10000)
-      .describe(
-          "Points farther than this are dropped; 0: keep all the range image can hold "
-          "(65535 range units)");
-  // Matching (Sec. II-A: 720 x 100 panoramas, 80 in disparity range).
-  s.choice("matcher", "sgbm", {"sgbm", "bm"})
-      .describe("OpenCV matcher: semi-global (StereoSGBM) or block matching (StereoBM)");
-  s.choice("sgbm_mode", "sgbm_3way", {"sgbm", "hh", "sgbm_3way", "hh4"})
-      .describe(
-          "StereoSGBM mode: 5 paths (sgbm), 8 paths (hh), 3-way (faster, more accurate on the "
-          "office), hh4");
-  s.integer("min_disparity", 0).range(0, 1000).describe("Smallest disparity searched (rows)");
-  s.integer("num_disparities", 80)
-      .range(16, 1024)
-      .describe("Disparity range searched (rows, multiple of 16); Sec. II-A: 80");
-  s.integer("block_size", 5)
-      .range(1, 255)
-      .describe("Matched block size (pixels, odd; StereoBM: >= 5)");
-  s.integer("p1", 0).range(0, 100000).describe(
-      "SGBM penalty of a 1-row disparity change between neighbours; 0: 8 * block_size^2");
-  s.integer("p2", 0)
-      .range(0, 1000000)
-      .describe("SGBM penalty of larger disparity changes (> p1); 0: 32 * block_size^2");
-  s.integer("disp12_max_diff", 1)
-      .range(-1, 1000)
-      .describe(
-          "OpenCV's internal left-right check: largest difference (rows); StereoSGBM treats "
-          "values < 1 as 1 (always on), StereoBM: -1 off");
-  s.integer("prefilter_cap", 63)
-      .range(1, 255)
-      .describe("Clip of the prefiltered image (OpenCV preFilterCap; StereoBM: 1..63)");
-  s.integer("uniqueness_ratio", 10)
-      .range(0, 100)
-      .describe("Percent by which the best matching cost must beat the second best");
-  s.integer("speckle_window_size", 100)
-      .range(0, 100000)
-      .describe("Largest connected disparity blob (pixels) removed as a speckle; 0: off");
-  s.integer("speckle_range", 2)
-      .range(0, 1000)
-      .describe("Largest disparity variation (rows) inside one connected blob");
-  s.integer("bm_texture_threshold", 10)
-      .range(0, 100000)
-      .describe("StereoBM only: minimum texture of a block (sum of |prefiltered|)");
-  s.integer("bm_prefilter_size", 9).range(5, 255).describe("StereoBM only: prefilter window (odd)");
-  s.choice("bm_prefilter_type", "xsobel", {"xsobel", "normalized_response"})
-      .describe("StereoBM only: prefilter");
-  s.real("lr_check_tolerance", 1.0)
-      .unitIs("rows")
-      .range(-1, 1000)
-      .describe(
-          "Explicit left-right consistency: also match lower -> upper and keep a pixel when "
-          "both disparities agree within this; -1: off");
-  s.real("min_valid_disparity", 1.0)
-      .unitIs("rows")
-      .range(0.0625, 1000)
-      .describe("Smaller disparities are reported as no match (range beyond f b / this)");
-  s.integer("refine_window", 0)
-      .range(0, 31)
-      .unitIs("px")
-      .describe(
-          "Subpixel refinement (zero-mean SSD, Gauss-Newton along the column) window, odd; 0: "
-          "off, OpenCV's interpolated disparity is kept");
-  s.integer("refine_iterations", 4).range(1, 50).describe("Subpixel refinement: iterations");
-  s.real("refine_max_shift", 1.0)
-      .unitIs("rows")
-      .range(0.01, 10)
-      .describe("Subpixel refinement: larger moves from OpenCV's disparity are discarded");
-  s.integer("seam_padding", 8)
-      .range(0, 1000)
-      .describe("Panorama columns wrapped around the azimuth seam before matching");
-  s.integer("opencv_threads", -1)
-      .range(-1, 256)
-      .describe("cv::setNumThreads() at configure (0: no threading); -1: leave OpenCV's setting");
-  // Uncertainty (first-order propagation, see triangulation.h U1-U3).
-  s.real("sigma_disparity", 0.5)
-      .unitIs("rows")
-      .range(0.001, 100)
-      .describe("1-sigma disparity error; sigma_range = range / d * sigma_disparity (U2)");
-  s.real("sigma_pixel", 0.5)
-      .unitIs("px")
-      .range(0.001, 100)
-      .describe("1-sigma pixel localisation for the direction uncertainty (U3)");
-  // Pictures.
-  s.labels("debug_frames", "")
-      .describe(
-          "Frame indices whose disparity picture (Fig. 2 of the paper) is written in save(); "
-          "'all'; empty: none");
+  sensorBinding().declare(s);
   return s;
 }
 
 void OmniStereoPointsSensor::configure(const Params& p) {
   const std::string& file = context().configFile;
-  inputLabel_ = p.getString("input_label");
-  missingIsError_ = p.getString("missing_input") == "error";
-  outputLabel_ = p.getString("output_label");
+  const SensorSettings settings = sensorBinding().read(p);
+  inputLabel_ = settings.inputLabel;
+  missingIsError_ = settings.missingInput == MissingInput::Error;
+  outputLabel_ = settings.outputLabel;
   if (outputLabel_.empty())
     throw ConfigError(file, p.instance(), "output_label", "the output label must not be empty");
   if (!inputLabel_.empty() && inputLabel_ == outputLabel_)
     throw ConfigError(file, p.instance(), "output_label",
                       "output_label must differ from input_label");
-  rangeUnits_ = static_cast<float>(p.getReal("range_units"));
+  rangeUnits_ = settings.rangeUnits;
 
-  MatcherParams m;
-  m.kind = p.getString("matcher") == "bm" ? MatcherKind::Bm : MatcherKind::Sgbm;
-  const std::string& mode = p.getString("sgbm_mode");
-  m.mode = mode == "hh"          ? SgbmMode::Hh
-           : mode == "sgbm_3way" ? SgbmMode::Sgbm3Way
-           : mode == "hh4"       ? SgbmMode::Hh4
-                                 : SgbmMode::Sgbm;
-  m.minDisparity = static_cast<int>(p.getInt("min_disparity"));
-  m.numDisparities = static_cast<int>(p.getInt("num_disparities"));
-  m.blockSize = static_cast<int>(p.getInt("block_size"));
-  m.p1 = static_cast<int>(p.getInt("p1"));
-  m.p2 = static_cast<int>(p.getInt("p2"));
-  m.disp12MaxDiff = static_cast<int>(p.getInt("disp12_max_diff"));
-  m.preFilterCap = static_cast<int>(p.getInt("prefilter_cap"));
-  m.uniquenessRatio = static_cast<int>(p.getInt("uniqueness_ratio"));
-  m.speckleWindowSize = static_cast<int>(p.getInt("speckle_window_size"));
-  m.speckleRange = static_cast<int>(p.getInt("speckle_range"));
-  m.bmTextureThreshold = static_cast<int>(p.getInt("bm_texture_threshold"));
-  m.bmPreFilterSize = static_cast<int>(p.getInt("bm_prefilter_size"));
-  m.bmPreFilterXSobel = p.getString("bm_prefilter_type") == "xsobel";
-  m.lrCheckTolerance = p.getReal("lr_check_tolerance");
-  m.minValidDisparity = p.getReal("min_valid_disparity");
-  m.seamPadding = static_cast<int>(p.getInt("seam_padding"));
-  m.refineWindow = static_cast<int>(p.getInt("refine_window"));
-  m.refineIterations = static_cast<int>(p.getInt("refine_iterations"));
-  m.refineMaxShift = p.getReal("refine_max_shift");
+  const MatcherParams& m = settings.matcher;
   const std::string why = checkParams(m);
   if (!why.empty()) {
     const char* key = why.rfind("num_disparities", 0) == 0 ? "num_disparities"
@@ -182,13 +55,10 @@ void OmniStereoPointsSensor::configure(const Params& p) {
     throw ConfigError(file, p.instance(), key, why);
   }
   matcher_ = std::make_unique<DisparityMatcher>(m);
-  const long long threads = p.getInt("opencv_threads");
-  if (threads >= 0) cv::setNumThreads(static_cast<int>(threads));
+  if (settings.opencvThreads >= 0) cv::setNumThreads(settings.opencvThreads);
 
-  triangulation_.sigmaDisparity = p.getReal("sigma_disparity");
-  triangulation_.sigmaPixel = p.getReal("sigma_pixel");
-  triangulation_.minRange = p.getReal("min_range");
-  const double maxRange = p.getReal("max_range");
+  triangulation_ = settings.triangulation;
+  const double maxRange = settings.triangulation.maxRange;
   const double encodable = maxEncodableRange(rangeUnits_);
   if (maxRange > encodable)
     throw ConfigError(file, p.instance(), "max_range",
@@ -200,7 +70,7 @@ void OmniStereoPointsSensor::configure(const Params& p) {
 
   debugAll_ = false;
   debugFrames_.clear();
-  for (const std::string& t : p.getLabels("debug_frames")) {
+  for (const std::string& t : settings.debugFrames) {
     if (t == "all") {
       debugAll_ = true;
       continue;

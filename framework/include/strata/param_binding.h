@@ -198,12 +198,12 @@ class ParamBinding {
         [member, key](const Params& p, T& t) { t.*member = p.getPose3D(key); });
   }
 
-  /// A choice filling an enum (or integer) member through `table` (names in documentation
-  /// order), e.g. {{"16", 16}, {"32", 32}} for a size from a fixed set.
+  /// A choice filling an enum (or integer, or bool) member through `table` (names in
+  /// documentation order), e.g. {{"16", 16}, {"32", 32}} for a size from a fixed set.
   template <class Enum>
   ParamBinding& choice(const std::string& key, Enum T::*member, Choices<Enum> table) {
-    static_assert(std::is_enum_v<Enum> || (std::is_integral_v<Enum> && !std::is_same_v<Enum, bool>),
-                  "choice() binds an enum or integer member through its table");
+    static_assert(std::is_enum_v<Enum> || std::is_integral_v<Enum>,
+                  "choice() binds an enum, integer or bool member through its table");
     auto names = std::make_shared<const Choices<Enum>>(std::move(table));
     add(
         key, ParamType::Choice,
