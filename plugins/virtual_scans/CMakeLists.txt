@@ -5,7 +5,7 @@ strata_add_core(virtual_scans
   SOURCES edge_detection.cpp segmentation.cpp object_classification.cpp landmark_scan.cpp
           landmark_filter.cpp obstacle_scan.cpp perception.cpp scan_adapter.cpp scan_output.cpp
           debug_images.cpp row_alignment.cpp
-          surface_check.cpp
+          surface_check.cpp sensor_params.cpp
   LIBRARIES strata::framework mrpt::maps mrpt::obs mrpt::poses mrpt::img)
 target_compile_options(strata_virtual_scans_core PRIVATE -Wall -Wextra)
 

@@ -38,7 +38,7 @@ struct ObstacleParams {
   double robotHeight = 1.25;  ///< m
   double groundZ = 0.0;       ///< height of the robot's foot point in the robot frame (m)
   GroundFarPoint farPoint = GroundFarPoint::Chained;
-  double maxSlopeRad = 0.1745;  ///< chained: largest ground slope between consecutive points
+  double maxSlopeRad = 10.0 * (M_PI / 180.0);  ///< chained: largest ground slope between points
   double stepTolerance = 0.15;  ///< chained: height change allowed on top of the slope (H_min)
 };
 
