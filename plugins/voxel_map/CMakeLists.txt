@@ -6,6 +6,7 @@ find_package(octomap REQUIRED)
 
 strata_add_core(voxel_map
   SOURCES labeling.cpp walk_kernels.cpp voxel_store.cpp observations.cpp voxel_mapper.cpp map_io.cpp
+          map_params.cpp
   LIBRARIES strata::framework mrpt::maps mrpt::obs mrpt::opengl mrpt::io mrpt::serialization
             mrpt::img ${OCTOMAP_LIBRARIES})
 target_include_directories(strata_voxel_map_core SYSTEM PUBLIC ${OCTOMAP_INCLUDE_DIRS})

@@ -8,6 +8,7 @@
 
 #include "labeling.h"
 
+#include <mrpt/core/bits_math.h>
 #include <mrpt/obs/CObservation2DRangeScan.h>
 #include <mrpt/obs/CObservation3DRangeScan.h>
 #include <mrpt/poses/CPose3D.h>
@@ -32,9 +33,9 @@ struct RayOptions {
   /// Stereo range sigma when the observation has no "sigma_range" layer and stdError <= 0 (m).
   double stereoSigmaRange = 0.05;
   /// Stereo direction sigma when there is no "sigma_direction_urad" layer (rad).
-  double stereoSigmaDirection = 0.0;
-  double lrfSigmaRange = 0.01;     ///< m
-  double lrfSigmaDirection = 0.0;  ///< rad
+  double stereoSigmaDirection = mrpt::DEG2RAD(0.25);
+  double lrfSigmaRange = 0.01;                      ///< m
+  double lrfSigmaDirection = mrpt::DEG2RAD(0.125);  ///< rad: a quarter of 0.5 deg beams
   /// LRF beams without a return clear their ray up to maxRange (the paper's "unknown for no
   /// match" is stated for stereo only).
   bool lrfNoReturnFree = true;

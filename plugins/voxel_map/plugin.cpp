@@ -1,5 +1,7 @@
 #include "plugin.h"
 
+#include "map_params.h"
+
 #include "map_io.h"
 
 #include <strata/errors.h>
@@ -17,132 +19,33 @@ namespace strata::voxel_map {
 
 ParamSchema VoxelMapPlugin::schema() {
   ParamSchema s;
-  s.labels("stereo_labels", "OMNI_POINTS")
-      .describe("Labels of the stereo range observations (CObservation3DRangeScan)");
-  s.labels("lrf_labels", "LRF").describe("Labels of the LRF scans (CObservation2DRangeScan)");
-  s.choice("backend", "own", {"own", "octomap"})
-      .describe("Voxel storage: own (blocked hash grid, fast) or octomap (octomap::OcTree)");
-  s.real("voxel", 0.05).unitIs("m").range(0.001, 10).describe("Voxel edge (paper Sec. III: 5 cm)");
-  s.real("max_range", 3.0)
-      .unitIs("m")
-      .range(0.01, 1000)
-      .describe("Use data within this horizontal distance of the robot (paper Sec. III: 3 m)");
-  s.real("occupied_sigmas", 0.5)
-      .range(0, 10)
-      .describe(
-          "Half-size of the occupied uncertainty volume around a point, in range/direction "
-          "sigmas (Fig. 3; 0 = the point's voxel only)");
-  s.real("occupied_fraction", 0.6)
-      .range(0, 1)
-      .describe(
-          "A voxel crossed by several rays of one observation is occupied when at least this "
-          "fraction of them say so (0: any, OctoMap's rule; the paper does not say)");
-  s.integer("back_walk_stop", 0)
-      .range(0, 1000)
-      .describe(
-          "0: walk every ray whole (exact labels). n: walk the free part of each ray with a "
-          "return from its point back towards the sensor and stop after n voxels in a row "
-          "that earlier rays of the observation made free (faster, approximate; needs "
-          "occupied_fraction 0)");
-  s.boolean("far_points_free", false)
-      .describe("Points beyond max_range clear the voxels up to it (else they are dropped)");
-  s.real("prior", 0.5).range(1e-6, 1 - 1e-6).describe("P(E) of a voxel never observed (eqs. 1-2)");
-  s.real("stereo_p_o_e", 0.6)
-      .range(1e-6, 1 - 1e-6)
-      .describe("Stereo P(O|E), eqs. 1-2 (paper cites its ref. [8] without values)");
-  s.real("stereo_p_o_note", 0.2)
-      .range(1e-6, 1 - 1e-6)
-      .describe("Stereo P(O|~E), eqs. 1-2 (paper cites its ref. [8] without values)");
-  s.real("lrf_p_o_e", 0.9)
-      .range(1e-6, 1 - 1e-6)
-      .describe("LRF P(O|E), eqs. 1-2 (paper cites its ref. [8] without values)");
-  s.real("lrf_p_o_note", 0.05)
-      .range(1e-6, 1 - 1e-6)
-      .describe("LRF P(O|~E), eqs. 1-2 (paper cites its ref. [8] without values)");
-  s.real("obstacle_threshold", 0.8)
-      .range(1e-6, 1 - 1e-6)
-      .describe("Obstacle voxels have P(E) above this (paper Sec. III-C: 0.8)");
-  s.real("free_threshold", 0.5)
-      .range(1e-6, 1 - 1e-6)
-      .describe("Observed voxels below this count as free in the report and the .bt");
-  s.real("clamp_min", 0.001)
-      .range(1e-9, 0.5)
-      .describe("P(E) never drops below this (numerical floor; the paper has no clamping)");
-  s.real("clamp_max", 0.999)
-      .range(0.5, 1 - 1e-9)
-      .describe("P(E) never exceeds this (numerical ceiling; the paper has no clamping)");
-  s.real("stereo_sigma_range", 0.05)
-      .unitIs("m")
-      .min(0)
-      .describe(
-          "Stereo range sigma when an observation has no sigma_range layer and stdError <= 0");
-  s.real("stereo_sigma_direction", 0.25)
-      .unitIs("deg")
-      .range(0, 90)
-      .describe("Stereo direction sigma when there is no sigma_direction_urad layer");
-  s.real("lrf_sigma_range", 0.01).unitIs("m").min(0).describe("LRF range sigma (SICK: ~1 cm)");
-  s.real("lrf_sigma_direction", 0.125)
-      .unitIs("deg")
-      .range(0, 90)
-      .describe("LRF direction sigma (a quarter of the 0.5 deg beam spacing)");
-  s.boolean("lrf_no_return_free", true)
-      .describe("LRF beams without echo clear their ray up to max_range");
-  s.real("floor_z", 0).unitIs("m").describe("World z of the floor: products give z - floor_z");
-  s.string("product", "obstacles")
-      .describe("Obstacle voxel centres published as <instance>.<product> (CSimplePointsMap)");
-  s.integer("publish_every", 0)
-      .min(0)
-      .describe("Also publish the product every n frames (0: at finalize only)");
-  s.outputName("basename", "obstacle_map")
-      .describe("Output stem: <basename>.bt, .ot (with write_ot) and .3Dscene");
-  s.boolean("write_ot", true).describe("Also write the full-probability OctoMap .ot");
-  s.real("color_top", 2.6)
-      .unitIs("m")
-      .min(0.01)
-      .describe("Height of the top of the .3Dscene colour scale");
+  mapBinding().declare(s);
   return s;
 }
 
 void VoxelMapPlugin::configure(const Params& p) {
   const std::string& file = context().configFile;
   const std::string& section = p.instance();
-  for (const auto& l : p.getLabels("stereo_labels")) stereoLabels_.insert(l);
-  for (const auto& l : p.getLabels("lrf_labels")) lrfLabels_.insert(l);
+  const MapSettings settings = mapBinding().read(p);
+  stereoLabels_.insert(settings.stereoLabels.begin(), settings.stereoLabels.end());
+  lrfLabels_.insert(settings.lrfLabels.begin(), settings.lrfLabels.end());
   for (const auto& l : stereoLabels_)
     if (lrfLabels_.count(l))
       throw ConfigError(file, section, "lrf_labels",
                         "label '" + l + "' is also a stereo label; each sensor needs its own");
-  const std::string product = p.getString("product");
+  const std::string& product = settings.product;
   if (product.empty() || product.find_first_of(" \t") != std::string::npos)
     throw ConfigError(file, section, "product", "must be a name without spaces, e.g. obstacles");
   productName_ = context().instance + "." + product;
-  basename_ = p.getString("basename");
+  basename_ = settings.basename;
   if (basename_.empty() || basename_.find('/') != std::string::npos)
     throw ConfigError(file, section, "basename", "must be a plain file stem, e.g. obstacle_map");
 
-  options_.backend = p.getString("backend") == "octomap" ? Backend::Octomap : Backend::Own;
-  options_.labeling.voxel = p.getReal("voxel");
-  options_.labeling.occupiedSigmas = p.getReal("occupied_sigmas");
-  options_.labeling.occupiedFraction = p.getReal("occupied_fraction");
-  options_.labeling.backWalkStop = static_cast<int>(p.getInt("back_walk_stop"));
-  options_.rays.maxRange = p.getReal("max_range");
-  options_.rays.farPointsFree = p.getBool("far_points_free");
-  options_.rays.stereoSigmaRange = p.getReal("stereo_sigma_range");
-  options_.rays.stereoSigmaDirection = mrpt::DEG2RAD(p.getReal("stereo_sigma_direction"));
-  options_.rays.lrfSigmaRange = p.getReal("lrf_sigma_range");
-  options_.rays.lrfSigmaDirection = mrpt::DEG2RAD(p.getReal("lrf_sigma_direction"));
-  options_.rays.lrfNoReturnFree = p.getBool("lrf_no_return_free");
-  options_.prior = p.getReal("prior");
-  options_.clampMin = p.getReal("clamp_min");
-  options_.clampMax = p.getReal("clamp_max");
-  options_.stereo = {p.getReal("stereo_p_o_e"), p.getReal("stereo_p_o_note")};
-  options_.lrf = {p.getReal("lrf_p_o_e"), p.getReal("lrf_p_o_note")};
-  options_.obstacleThreshold = p.getReal("obstacle_threshold");
-  options_.freeThreshold = p.getReal("free_threshold");
-  floorZ_ = p.getReal("floor_z");
-  colorTop_ = p.getReal("color_top");
-  writeOt_ = p.getBool("write_ot");
-  publishEvery_ = p.getInt("publish_every");
+  options_ = settings.mapper;
+  floorZ_ = settings.floorZ;
+  colorTop_ = settings.colorTop;
+  writeOt_ = settings.writeOt;
+  publishEvery_ = settings.publishEvery;
   try {
     options_.validate();
   } catch (const std::invalid_argument& e) {
