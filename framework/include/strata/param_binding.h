@@ -41,6 +41,7 @@
 #include <functional>
 #include <limits>
 #include <memory>
+#include <optional>
 #include <string>
 #include <type_traits>
 #include <utility>
@@ -198,6 +199,16 @@ class ParamBinding {
         [member, key](const Params& p, T& t) { t.*member = p.getPose3D(key); });
   }
 
+  /// An optional pose: empty in the INI (and by default when T{} holds none) leaves it unset.
+  ParamBinding& pose2d(const std::string& key, std::optional<mrpt::poses::CPose2D> T::*member) {
+    return optionalPose(key, ParamType::Pose2D, member,
+                        [](const Params& p, const std::string& k) { return p.getPose2D(k); });
+  }
+  ParamBinding& pose3d(const std::string& key, std::optional<mrpt::poses::CPose3D> T::*member) {
+    return optionalPose(key, ParamType::Pose3D, member,
+                        [](const Params& p, const std::string& k) { return p.getPose3D(k); });
+  }
+
   /// A choice filling an enum (or integer, or bool) member through `table` (names in
   /// documentation order), e.g. {{"16", 16}, {"32", 32}} for a size from a fixed set.
   template <class Enum>
@@ -339,6 +350,21 @@ class ParamBinding {
         key, type, [member](const T& t) { return t.*member; },
         [member, key, type](const Params& p, T& t) {
           t.*member = type == ParamType::Path ? p.getPath(key) : p.getString(key);
+        });
+  }
+  template <class Pose, class Get>
+  ParamBinding& optionalPose(const std::string& key, ParamType type, std::optional<Pose> T::*member,
+                             Get get) {
+    return add(
+        key, type,
+        [member](const T& t) {
+          return t.*member ? detail::formatParamPose(*(t.*member)) : std::string();
+        },
+        [member, key, get](const Params& p, T& t) {
+          if (p.has(key))
+            t.*member = get(p, key);
+          else
+            (t.*member).reset();
         });
   }
   ParamSpec& last() {

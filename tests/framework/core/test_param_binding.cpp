@@ -286,3 +286,23 @@ TEST(ParamBinding, AnAccessorPairFillsWhatAMemberPointerCannotName) {
   const Layers l = b.read(resolveParams(s, {{"sigma", "2.5"}}, "sec", "cfg.ini", ""));
   EXPECT_EQ(l.sigma, (std::array<double, 4>{4, 2.5, 2.5, 2.5}));
 }
+
+namespace {
+struct Mount {
+  std::optional<mrpt::poses::CPose3D> front, rear{mrpt::poses::CPose3D(0, 0, 0.5, 0, 0, 0)};
+};
+}  // namespace
+
+TEST(ParamBinding, AnOptionalPoseIsUnsetWhenTheKeyIsEmpty) {
+  const auto b =
+      ParamBinding<Mount>().pose3d("front_pose", &Mount::front).pose3d("rear_pose", &Mount::rear);
+  ParamSchema s;
+  b.declare(s);
+  EXPECT_EQ(*s.find("front_pose")->defaultValue, "");
+  EXPECT_EQ(*s.find("rear_pose")->defaultValue, "0 0 0.5 0 0 0");
+  const Mount m =
+      b.read(resolveParams(s, {{"front_pose", "1 0 0 90 0 0"}, {"rear_pose", ""}}, "sec", "", ""));
+  ASSERT_TRUE(m.front.has_value());
+  EXPECT_NEAR(m.front->yaw(), M_PI / 2, 1e-12);
+  EXPECT_FALSE(m.rear.has_value());
+}
