@@ -2,49 +2,85 @@
 
 #include <strata/errors.h>
 #include <strata/file_source.h>
+#include <strata/param_binding.h>
 #include <strata/registry.h>
-
-#include <mrpt/core/bits_math.h>
 
 namespace strata::carmen_source {
 
+namespace {
+
+enum class LaserSelection { All, Front, Rear };
+
+struct SourceSettings {
+  std::string file;  ///< required
+  LaserSelection lasers = LaserSelection::All;
+  CarmenFrameOptions frames;  ///< front/rearLasers follow `lasers`; `frames` from readFrameRange()
+};
+
+const ParamBinding<SourceSettings>& sourceBinding() {
+  using S = SourceSettings;
+  using F = CarmenFrameOptions;
+  using O = ScanOptions;
+  const auto scanKeys =
+      ParamBinding<O>()
+          .string("laser_label", &O::frontLabel)
+          .describe("sensor label of front laser scans")
+          .string("rear_laser_label", &O::rearLabel)
+          .describe("sensor label of rear laser scans")
+          .angle("fov", &O::fov)
+          .unitIs("deg")
+          .range(1, 360)
+          .describe(
+              "field of view of FLASER/RLASER lines (they have no FOV field): N beams from "
+              "-fov/2 at fov/N (even N: 180, 360) or fov/(N-1) (odd N: 181, 361)")
+          .real("max_range", &O::maxRange)
+          .unitIs("m")
+          .min(0)
+          .describe(
+              "ranges at or beyond are no-returns (invalid); a ROBOTLASER line's own maximum "
+              "range applies when smaller (ACES writes no-returns as 50.00)")
+          .real("min_range", &O::minRange)
+          .unitIs("m")
+          .min(0)
+          .describe("ranges at or below are invalid")
+          .pose3d("front_laser_pose", &O::frontPose)
+          .describe(
+              "mount of the front laser on the robot (empty: the log's PARAM "
+              "robot_frontlaser_offset, side_offset, angular_offset, else zero)")
+          .pose3d("rear_laser_pose", &O::rearPose)
+          .describe(
+              "mount of the rear laser (empty: the log's robot_rearlaser_* PARAMs, yawed "
+              "180 deg)");
+  static const auto b =
+      ParamBinding<S>()
+          .path("file", &S::file)
+          .required()
+          .describe("CARMEN log (.clf/.log; plain, .gz or .bz2, detected from the content)")
+          .choice("lasers", &S::lasers,
+                  {{"all", LaserSelection::All},
+                   {"front", LaserSelection::Front},
+                   {"rear", LaserSelection::Rear}})
+          .describe(
+              "laser lines that make frames: FLASER+ROBOTLASER1 (front), RLASER+ROBOTLASER2 "
+              "(rear), or both")
+          .group(&S::frames,
+                 ParamBinding<F>()
+                     .group(&F::scan, scanKeys)
+                     .string("odometry_label", &F::odometryLabel)
+                     .describe("label of the CObservationOdometry added to each "
+                               "frame (empty: none)")
+                     .choice("timestamps", &F::timestamps,
+                             {{"ipc", TimestampSource::Ipc}, {"logger", TimestampSource::Logger}})
+                     .describe("frame time: the IPC timestamp (what relation files "
+                               "use) or the logger's relative timestamp"));
+  return b;
+}
+
+}  // namespace
+
 ParamSchema CarmenSourcePlugin::schema() {
   ParamSchema s;
-  s.required("file", ParamType::Path)
-      .describe("CARMEN log (.clf/.log; plain, .gz or .bz2, detected from the content)");
-  s.choice("lasers", "all", {"all", "front", "rear"})
-      .describe(
-          "laser lines that make frames: FLASER+ROBOTLASER1 (front), RLASER+ROBOTLASER2 "
-          "(rear), or both");
-  s.string("laser_label", "LASER").describe("sensor label of front laser scans");
-  s.string("rear_laser_label", "REAR_LASER").describe("sensor label of rear laser scans");
-  s.real("fov", 180)
-      .unitIs("deg")
-      .range(1, 360)
-      .describe(
-          "field of view of FLASER/RLASER lines (they have no FOV field): N beams from "
-          "-fov/2 at fov/N (even N: 180, 360) or fov/(N-1) (odd N: 181, 361)");
-  s.real("max_range", 80)
-      .unitIs("m")
-      .min(0)
-      .describe(
-          "ranges at or beyond are no-returns (invalid); a ROBOTLASER line's own maximum "
-          "range applies when smaller (ACES writes no-returns as 50.00)");
-  s.real("min_range", 0).unitIs("m").min(0).describe("ranges at or below are invalid");
-  s.pose3d("front_laser_pose", "")
-      .describe(
-          "mount of the front laser on the robot (empty: the log's PARAM "
-          "robot_frontlaser_offset, side_offset, angular_offset, else zero)");
-  s.pose3d("rear_laser_pose", "")
-      .describe(
-          "mount of the rear laser (empty: the log's robot_rearlaser_* PARAMs, yawed "
-          "180 deg)");
-  s.string("odometry_label", "ODOMETRY")
-      .describe("label of the CObservationOdometry added to each frame (empty: none)");
-  s.choice("timestamps", "ipc", {"ipc", "logger"})
-      .describe(
-          "frame time: the IPC timestamp (what relation files use) or the logger's "
-          "relative timestamp");
+  sourceBinding().declare(s);
   declareFrameRange(s, "file order (one frame per laser line)");
   return s;
 }
@@ -52,23 +88,13 @@ ParamSchema CarmenSourcePlugin::schema() {
 void CarmenSourcePlugin::configure(const Params& params) {
   const std::string& section = params.instance();
   const std::string& cfg = context().configFile;
-  CarmenFrameOptions o;
-  const std::string lasers = params.getString("lasers");
-  o.frontLasers = lasers != "rear";
-  o.rearLasers = lasers != "front";
-  o.scan.frontLabel = params.getString("laser_label");
-  o.scan.rearLabel = params.getString("rear_laser_label");
-  o.scan.fov = mrpt::DEG2RAD(params.getReal("fov"));
-  o.scan.maxRange = params.getReal("max_range");
-  o.scan.minRange = params.getReal("min_range");
+  SourceSettings settings = sourceBinding().read(params);
+  CarmenFrameOptions& o = settings.frames;
+  o.frontLasers = settings.lasers != LaserSelection::Rear;
+  o.rearLasers = settings.lasers != LaserSelection::Front;
   if (o.scan.minRange >= o.scan.maxRange)
     throw ConfigError(cfg, section, "min_range",
                       "must be below max_range (" + std::to_string(o.scan.maxRange) + " m)");
-  if (params.has("front_laser_pose")) o.scan.frontPose = params.getPose3D("front_laser_pose");
-  if (params.has("rear_laser_pose")) o.scan.rearPose = params.getPose3D("rear_laser_pose");
-  o.odometryLabel = params.getString("odometry_label");
-  o.timestamps =
-      params.getString("timestamps") == "logger" ? TimestampSource::Logger : TimestampSource::Ipc;
   o.frames = readFrameRange(params, cfg);
   const std::string file = existingFile(params, "file", cfg);
   maxRange_ = o.scan.maxRange;
