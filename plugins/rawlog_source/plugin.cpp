@@ -2,54 +2,82 @@
 
 #include <strata/errors.h>
 #include <strata/file_source.h>
+#include <strata/param_binding.h>
 #include <strata/registry.h>
 
 #include <algorithm>
 
 namespace strata::rawlog_source {
 
+namespace {
+
+struct SourceSettings {
+  std::string file;            ///< required
+  RawlogReaderOptions reader;  ///< `frames` from readFrameRange()
+};
+
+// The keys before the frame range, and after it (the docs' order).
+const ParamBinding<SourceSettings>& selectionBinding() {
+  using S = SourceSettings;
+  using R = RawlogReaderOptions;
+  static const auto b =
+      ParamBinding<S>()
+          .path("file", &S::file)
+          .required()
+          .describe("MRPT rawlog to read (actions+sensory frames or observations; plain or gzip)")
+          .group(&S::reader,
+                 ParamBinding<R>()
+                     .labels("labels", &R::labels)
+                     .describe("sensor labels kept in frames (empty: all); odometry and ground "
+                               "truth are used whatever their label")
+                     .string("frame_label", &R::frameLabel)
+                     .describe("observations-only logs: sensor whose observations make frames "
+                               "(empty: the first that is not odometry, a pose, IMU or GPS)")
+                     .choice("grouping", &R::grouping,
+                             {{"time", Grouping::Time},
+                              {"preceding", Grouping::Preceding},
+                              {"following", Grouping::Following}})
+                     .describe("observations-only logs: other observations join the nearest "
+                               "frame in time, the next one (preceding its trigger) or the "
+                               "previous one (following it)"));
+  return b;
+}
+
+const ParamBinding<SourceSettings>& rangeCheckBinding() {
+  using S = SourceSettings;
+  using R = RawlogReaderOptions;
+  static const auto b = ParamBinding<S>().group(
+      &S::reader,
+      ParamBinding<R>()
+          .choice("bad_ranges", &R::badRanges,
+                  {{"invalidate", BadRangePolicy::Invalidate}, {"reject", BadRangePolicy::Reject}})
+          .describe("NaN, infinite or negative ranges of 2D scans: mark the rays "
+                    "invalid (counted in the report) or stop with a data error"));
+  return b;
+}
+
+}  // namespace
+
 ParamSchema RawlogSourcePlugin::schema() {
   ParamSchema s;
-  s.required("file", ParamType::Path)
-      .describe("MRPT rawlog to read (actions+sensory frames or observations; plain or gzip)");
-  s.labels("labels", "")
-      .describe(
-          "sensor labels kept in frames (empty: all); odometry and ground truth are used whatever "
-          "their label");
-  s.string("frame_label", "")
-      .describe(
-          "observations-only logs: sensor whose observations make frames (empty: the first that is "
-          "not odometry, a pose, IMU or GPS)");
-  s.choice("grouping", "time", {"time", "preceding", "following"})
-      .describe(
-          "observations-only logs: other observations join the nearest frame in time, the next "
-          "one (preceding its trigger) or the previous one (following it)");
+  selectionBinding().declare(s);
   declareFrameRange(s, "file order");
-  s.choice("bad_ranges", "invalidate", {"invalidate", "reject"})
-      .describe(
-          "NaN, infinite or negative ranges of 2D scans: mark the rays invalid (counted in the "
-          "report) or stop with a data error");
+  rangeCheckBinding().declare(s);
   return s;
 }
 
 void RawlogSourcePlugin::configure(const Params& params) {
   const std::string& section = params.instance();
   const std::string& cfg = context().configFile;
-  RawlogReaderOptions o;
-  o.labels = params.getLabels("labels");
-  o.frameLabel = params.getString("frame_label");
-  const std::string grouping = params.getString("grouping");
-  o.grouping = grouping == "preceding"   ? Grouping::Preceding
-               : grouping == "following" ? Grouping::Following
-                                         : Grouping::Time;
-  o.badRanges = params.getString("bad_ranges") == "reject" ? BadRangePolicy::Reject
-                                                           : BadRangePolicy::Invalidate;
+  SourceSettings settings = selectionBinding().read(params);
+  rangeCheckBinding().readInto(params, settings);
+  RawlogReaderOptions& o = settings.reader;
   o.frames = readFrameRange(params, cfg);
   if (!o.frameLabel.empty() && !o.labels.empty() &&
       std::find(o.labels.begin(), o.labels.end(), o.frameLabel) == o.labels.end())
     throw ConfigError(cfg, section, "frame_label",
                       "'" + o.frameLabel + "' is not among the kept labels (labels = " +
-                          params.getString("labels") + ")");
+                          params.values().at("labels") + ")");
   const std::string file = existingFile(params, "file", cfg);
   reader_ = std::make_unique<RawlogReader>(file, std::move(o));
 }
