@@ -1,37 +1,63 @@
 #include "rawlog_writer_plugin.h"
 
 #include <strata/errors.h>
+#include <strata/param_binding.h>
 #include <strata/registry.h>
 
 namespace strata::rawlog_writer {
 
+namespace {
+
+enum class Compression { Auto, Gzip, None };
+
+struct WriterSettings {
+  std::string file = "frames.rawlog";  ///< inside the output folder (checked by the schema)
+  Compression compress = Compression::Auto;
+  RawlogWriterOptions writer;  ///< `gzip` follows from `compress` and the file name
+};
+
+const ParamBinding<WriterSettings>& writerBinding() {
+  using S = WriterSettings;
+  using W = RawlogWriterOptions;
+  static const auto b =
+      ParamBinding<S>()
+          .outputName("file", &S::file)
+          .describe("rawlog to write, relative to the instance's output folder")
+          .choice("compress", &S::compress,
+                  {{"auto", Compression::Auto},
+                   {"gzip", Compression::Gzip},
+                   {"none", Compression::None}})
+          .describe("gzip the rawlog: auto = when the file name ends in .gz")
+          .group(&S::writer,
+                 ParamBinding<W>()
+                     .integer("compression_level", &W::compressionLevel)
+                     .range(1, 9)
+                     .describe("gzip level: 1 fastest .. 9 smallest")
+                     .labels("labels", &W::labels)
+                     .describe("sensor labels of the observations written (empty: all); "
+                               "odometry actions are always kept")
+                     .string("ground_truth_label", &W::groundTruthLabel)
+                     .describe("label of the CObservationRobotPose written for a frame's ground "
+                               "truth when it has none (empty: never)"));
+  return b;
+}
+
+}  // namespace
+
 ParamSchema RawlogWriterPlugin::schema() {
   ParamSchema s;
-  s.outputName("file", "frames.rawlog")
-      .describe("rawlog to write, relative to the instance's output folder");
-  s.choice("compress", "auto", {"auto", "gzip", "none"})
-      .describe("gzip the rawlog: auto = when the file name ends in .gz");
-  s.integer("compression_level", 6).range(1, 9).describe("gzip level: 1 fastest .. 9 smallest");
-  s.labels("labels", "")
-      .describe(
-          "sensor labels of the observations written (empty: all); odometry actions are always "
-          "kept");
-  s.string("ground_truth_label", "GROUND_TRUTH")
-      .describe(
-          "label of the CObservationRobotPose written for a frame's ground truth when it "
-          "has none (empty: never)");
+  writerBinding().declare(s);
   return s;
 }
 
 void RawlogWriterPlugin::configure(const Params& params) {
-  fileName_ = params.getString("file");  // inside the output folder (checked by the schema)
-  const std::string compress = params.getString("compress");
+  const WriterSettings settings = writerBinding().read(params);
+  fileName_ = settings.file;
   const bool gzName =
       fileName_.size() > 3 && fileName_.compare(fileName_.size() - 3, 3, ".gz") == 0;
-  options_.gzip = compress == "gzip" || (compress == "auto" && gzName);
-  options_.compressionLevel = static_cast<int>(params.getInt("compression_level"));
-  options_.labels = params.getLabels("labels");
-  options_.groundTruthLabel = params.getString("ground_truth_label");
+  options_ = settings.writer;
+  options_.gzip =
+      settings.compress == Compression::Gzip || (settings.compress == Compression::Auto && gzName);
 }
 
 std::string RawlogWriterPlugin::outputPath() const {
