@@ -2,6 +2,7 @@
 
 #include <strata/errors.h>
 #include <strata/outputs.h>
+#include <strata/param_binding.h>
 #include <strata/registry.h>
 
 #include <mrpt/math/TPolygon3D.h>
@@ -11,9 +12,11 @@
 #include <opencv2/imgproc.hpp>
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <filesystem>
 #include <sstream>
+#include <tuple>
 
 namespace strata::textured_model {
 
@@ -49,124 +52,203 @@ std::vector<mrpt::poses::CPose3D> parseViewPoses(const std::string& text, std::s
   return out;
 }
 
-ParamSchema TexturedModelMapper::schema() {
-  ParamSchema s;
-  s.string("segments", "contours.segments")
-      .describe(
-          "Product of plane segments (layered_contours: vector<TPolygon3D> of vertical quads); "
-          "list this mapper after it");
-  s.string("stereo_label", "OMNISTEREO")
-      .describe("Sensor label of the omnistereo pair (CObservationStereoImages)");
-  s.choice("camera", "upper", {"upper", "lower"})
-      .describe("Panorama textures are taken from: upper (leftImage) or lower (rightImage)");
-  s.integer("texture_size", 256)
-      .range(2, 4096)
-      .unitIs("px")
-      .describe("Side of each square segment texture (Sec. V: 256 x 256)");
-  s.integer("min_mapped_area", 16)
-      .min(1)
-      .unitIs("px")
-      .describe(
-          "A segment whose largest visible mapped region is smaller gets no texture (not in the "
-          "paper)");
-  s.boolean("fill_from_other_views", true)
-      .describe(
-          "Texels hidden in the selected view come from the next-largest view that sees them "
-          "(not in the paper)");
-  s.string("unseen_color", "128,128,128").describe("R,G,B of texels no view sees");
-  s.real("layer1_bottom", 0.60)
+namespace {
+
+enum class Camera { Upper, Lower };
+
+/// A flat or textured floor or ceiling, as configured.
+struct SurfaceSettings {
+  std::string texture;  ///< image path; empty: the colour
+  std::string colour;   ///< "R,G,B"
+  double tile = 1.0;    ///< m per texture image
+};
+
+struct MapperSettings {
+  std::string segments = "contours.segments";
+  std::string stereoLabel = "OMNISTEREO";
+  Camera camera = Camera::Upper;
+  ExtractionOptions extraction;  ///< `unseen` from unseenColour
+  std::string unseenColour = "128,128,128";
+  LayerBands bands;
+  double ceilingHeight = 2.6;  ///< m (Sec. VI)
+  double margin = 0.2;         ///< m
+  SurfaceSettings floor{"", "168,160,148", 1.0}, ceiling{"", "232,232,226", 1.0};
+  std::string views;        ///< "x y z yaw pitch roll; ..."
+  RenderCamera viewCamera;  ///< of every rendered view (its pose from `views`)
+  bool scene = true;
+};
+
+using strata::ParamBinding;
+
+ParamBinding<SurfaceSettings> surfaceKeys(const std::string& which) {
+  using S = SurfaceSettings;
+  const std::string Which =
+      std::string(1, static_cast<char>(std::toupper(which[0]))) + which.substr(1);
+  return ParamBinding<S>()
+      .path(which + "_texture", &S::texture)
+      .describe(Which + " texture image (one tile); empty: " + which + "_color")
+      .string(which + "_color", &S::colour)
+      .describe("R,G,B of a flat " + which)
+      .real(which + "_tile", &S::tile)
       .unitIs("m")
-      .describe("Segment layer from its height band: layer 1 from here (Sec. IV-A: 60 cm)");
-  s.real("layer2_bottom", 0.85).unitIs("m").describe("Layer 2 from here (Sec. IV-A: 85 cm)");
-  s.real("layer3_bottom", 1.20).unitIs("m").describe("Layer 3 from here (Sec. IV-A: 120 cm)");
-  s.real("layer3_top", 1.60).unitIs("m").describe("Top of layer 3 (Sec. IV-A: 160 cm)");
-  s.real("ceiling_height", 2.6)
+      .range(0.01, 1000)
+      .describe("Metres of " + which + " covered by one " + which + "_texture image");
+}
+
+// Sec. V: the textures of the plane segments.
+ParamBinding<MapperSettings> textureKeys() {
+  using M = MapperSettings;
+  using E = ExtractionOptions;
+  const auto band = [](int i) {
+    return std::make_pair([i](const M& m) { return m.bands.bounds[i]; },
+                          [i](M& m, double v) { m.bands.bounds[i] = v; });
+  };
+  const auto [b0get, b0set] = band(0);
+  const auto [b1get, b1set] = band(1);
+  const auto [b2get, b2set] = band(2);
+  const auto [b3get, b3set] = band(3);
+  return ParamBinding<M>()
+      .group(&M::extraction,
+             ParamBinding<E>()
+                 .integer("texture_size", &E::textureSize)
+                 .range(2, 4096)
+                 .unitIs("px")
+                 .describe("Side of each square segment texture (Sec. V: 256 x 256)")
+                 .integer("min_mapped_area", &E::minMappedArea)
+                 .min(1)
+                 .unitIs("px")
+                 .describe("A segment whose largest visible mapped region is smaller gets no "
+                           "texture (not in the paper)")
+                 .boolean("fill_from_other_views", &E::fillFromOtherViews)
+                 .describe("Texels hidden in the selected view come from the next-largest view "
+                           "that sees them (not in the paper)"))
+      .string("unseen_color", &M::unseenColour)
+      .describe("R,G,B of texels no view sees")
+      .real("layer1_bottom", b0get, b0set)
+      .unitIs("m")
+      .describe("Segment layer from its height band: layer 1 from here (Sec. IV-A: 60 cm)")
+      .real("layer2_bottom", b1get, b1set)
+      .unitIs("m")
+      .describe("Layer 2 from here (Sec. IV-A: 85 cm)")
+      .real("layer3_bottom", b2get, b2set)
+      .unitIs("m")
+      .describe("Layer 3 from here (Sec. IV-A: 120 cm)")
+      .real("layer3_top", b3get, b3set)
+      .unitIs("m")
+      .describe("Top of layer 3 (Sec. IV-A: 160 cm)");
+}
+
+// Sec. VI: floor and ceiling; Figs. 9-10: rendered views.
+ParamBinding<MapperSettings> surfaceAndViewKeys() {
+  using M = MapperSettings;
+  using C = RenderCamera;
+  return ParamBinding<M>()
+      .real("ceiling_height", &M::ceilingHeight)
       .unitIs("m")
       .range(0.1, 100)
-      .describe("Ceiling height (Sec. VI: given manually; office.world: 2.6 m)");
-  s.real("surface_margin", 0.2)
+      .describe("Ceiling height (Sec. VI: given manually; office.world: 2.6 m)")
+      .real("surface_margin", &M::margin)
       .unitIs("m")
       .range(0, 100)
-      .describe("Floor and ceiling cover the segments' bounding box grown by this");
-  s.path("floor_texture", "").describe("Floor texture image (one tile); empty: floor_color");
-  s.string("floor_color", "168,160,148").describe("R,G,B of a flat floor");
-  s.real("floor_tile", 1.0)
-      .unitIs("m")
-      .range(0.01, 1000)
-      .describe("Metres of floor covered by one floor_texture image");
-  s.path("ceiling_texture", "").describe("Ceiling texture image (one tile); empty: ceiling_color");
-  s.string("ceiling_color", "232,232,226").describe("R,G,B of a flat ceiling");
-  s.real("ceiling_tile", 1.0)
-      .unitIs("m")
-      .range(0.01, 1000)
-      .describe("Metres of ceiling covered by one ceiling_texture image");
-  s.string("views", "")
+      .describe("Floor and ceiling cover the segments' bounding box grown by this")
+      .group(&M::floor, surfaceKeys("floor"))
+      .group(&M::ceiling, surfaceKeys("ceiling"))
+      .string("views", &M::views)
       .describe(
           "Rendered viewpoints (Figs. 9-10): 'x y z yaw pitch roll' (m, deg) separated by ';'; "
-          "written as view_<k>.png");
-  s.choice("view_model", "pinhole", {"pinhole", "panorama"})
-      .describe("Camera of the rendered views: pinhole (x forward, z up) or cylindrical panorama");
-  s.integer("view_width", 640).range(8, 8192).unitIs("px").describe("Rendered view width");
-  s.integer("view_height", 480).range(8, 8192).unitIs("px").describe("Rendered view height");
-  s.real("view_hfov", 90)
-      .unitIs("deg")
-      .range(1, 179)
-      .describe("Pinhole views: horizontal field of view");
-  s.real("view_vfov", 60)
-      .unitIs("deg")
-      .range(1, 170)
-      .describe("Panoramic views: vertical field of view");
-  s.boolean("scene", true).describe("Also write model.3Dscene (MRPT COpenGLScene, gzipped)");
+          "written as view_<k>.png")
+      .group(&M::viewCamera,
+             ParamBinding<C>()
+                 .choice("view_model", &C::kind,
+                         {{"pinhole", C::Kind::Pinhole}, {"panorama", C::Kind::Panorama}})
+                 .describe("Camera of the rendered views: pinhole (x forward, z up) or "
+                           "cylindrical panorama")
+                 .integer("view_width", &C::width)
+                 .range(8, 8192)
+                 .unitIs("px")
+                 .describe("Rendered view width")
+                 .integer("view_height", &C::height)
+                 .range(8, 8192)
+                 .unitIs("px")
+                 .describe("Rendered view height")
+                 .real("view_hfov", &C::hfovDeg)
+                 .unitIs("deg")
+                 .range(1, 179)
+                 .describe("Pinhole views: horizontal field of view")
+                 .real("view_vfov", &C::vfovDeg)
+                 .unitIs("deg")
+                 .range(1, 170)
+                 .describe("Panoramic views: vertical field of view"))
+      .boolean("scene", &M::scene)
+      .describe("Also write model.3Dscene (MRPT COpenGLScene, gzipped)");
+}
+
+const ParamBinding<MapperSettings>& mapperBinding() {
+  using M = MapperSettings;
+  static const auto b =
+      ParamBinding<M>()
+          .string("segments", &M::segments)
+          .describe(
+              "Product of plane segments (layered_contours: vector<TPolygon3D> of vertical "
+              "quads); list this mapper after it")
+          .string("stereo_label", &M::stereoLabel)
+          .describe("Sensor label of the omnistereo pair (CObservationStereoImages)")
+          .choice("camera", &M::camera, {{"upper", Camera::Upper}, {"lower", Camera::Lower}})
+          .describe("Panorama textures are taken from: upper (leftImage) or lower (rightImage)")
+          .append(textureKeys())
+          .append(surfaceAndViewKeys());
+  return b;
+}
+
+}  // namespace
+
+ParamSchema TexturedModelMapper::schema() {
+  ParamSchema s;
+  mapperBinding().declare(s);
   return s;
 }
 
 void TexturedModelMapper::configure(const Params& p) {
   const std::string& file = context().configFile;
   const std::string& section = p.instance();
-  segmentsName_ = p.getString("segments");
+  const MapperSettings m = mapperBinding().read(p);
+  segmentsName_ = m.segments;
   if (segmentsName_.empty())
     throw ConfigError(file, section, "segments",
                       "must name the plane segments product, e.g. contours.segments");
-  label_ = p.getString("stereo_label");
+  label_ = m.stereoLabel;
   if (label_.empty()) throw ConfigError(file, section, "stereo_label", "must not be empty");
-  useLower_ = p.getString("camera") == "lower";
-  options_.textureSize = static_cast<int>(p.getInt("texture_size"));
-  options_.minMappedArea = p.getInt("min_mapped_area");
-  options_.fillFromOtherViews = p.getBool("fill_from_other_views");
-  if (!parseColor(p.getString("unseen_color"), options_.unseen))
+  useLower_ = m.camera == Camera::Lower;
+  options_ = m.extraction;
+  if (!parseColor(m.unseenColour, options_.unseen))
     throw ConfigError(file, section, "unseen_color", "expected R,G,B with 0-255 each");
   const char* keys[4] = {"layer1_bottom", "layer2_bottom", "layer3_bottom", "layer3_top"};
-  for (int i = 0; i < 4; ++i) bands_.bounds[i] = p.getReal(keys[i]);
+  bands_ = m.bands;
   for (int i = 1; i < 4; ++i)
     if (!(bands_.bounds[i] > bands_.bounds[i - 1]))
       throw ConfigError(file, section, keys[i], std::string("must be above ") + keys[i - 1]);
-  ceilingHeight_ = p.getReal("ceiling_height");
-  margin_ = p.getReal("surface_margin");
-  for (auto [prefix, sp] : {std::pair{"floor", &floor_}, std::pair{"ceiling", &ceiling_}}) {
+  ceilingHeight_ = m.ceilingHeight;
+  margin_ = m.margin;
+  for (auto [prefix, given, sp] :
+       {std::tuple{"floor", &m.floor, &floor_}, std::tuple{"ceiling", &m.ceiling, &ceiling_}}) {
     const std::string pre = prefix;
-    sp->texture = p.getPath(pre + "_texture");
-    if (!parseColor(p.getString(pre + "_color"), sp->colour))
+    sp->texture = given->texture;
+    if (!parseColor(given->colour, sp->colour))
       throw ConfigError(file, section, pre + "_color", "expected R,G,B with 0-255 each");
-    sp->tile = p.getReal(pre + "_tile");
+    sp->tile = given->tile;
     if (!sp->texture.empty() && !std::filesystem::is_regular_file(sp->texture))
       throw ConfigError(file, section, pre + "_texture",
                         "no such image file '" + sp->texture + "'");
   }
   std::string error;
-  const auto poses = parseViewPoses(p.getString("views"), error);
+  const auto poses = parseViewPoses(m.views, error);
   if (!error.empty()) throw ConfigError(file, section, "views", error);
   for (const auto& pose : poses) {
-    RenderCamera c;
-    c.kind = p.getString("view_model") == "panorama" ? RenderCamera::Kind::Panorama
-                                                     : RenderCamera::Kind::Pinhole;
-    c.width = static_cast<int>(p.getInt("view_width"));
-    c.height = static_cast<int>(p.getInt("view_height"));
-    c.hfovDeg = p.getReal("view_hfov");
-    c.vfovDeg = p.getReal("view_vfov");
+    RenderCamera c = m.viewCamera;
     c.pose = pose;
     renderViews_.push_back(c);
   }
-  writeScene_ = p.getBool("scene");
+  writeScene_ = m.scene;
   cv::Vec3b u = options_.unseen;
   untextured_ = cv::Mat(4, 4, CV_8UC3, cv::Scalar(u[0], u[1], u[2]));
 }
