@@ -294,11 +294,13 @@ class ParamBinding {
   /// Append every key to `schema`, in binding order, with its default from `T{}`. Throws
   /// strata::Error for a binding that is wrong (see the file comment) or a key declared twice.
   void declare(ParamSchema& schema) const {
-    const T defaults{};
+    // On the heap: GCC 12 warns of a maybe-uninitialized vector in MRPT option structs
+    // value-initialized on the stack (-Wmaybe-uninitialized, a false positive).
+    const auto defaults = std::make_unique<const T>();
     for (const auto& e : entries_) {
       ParamSpec spec = e.spec;
       if (e.check) e.check(spec);
-      if (!spec.required) spec.defaultValue = e.defaultText(defaults);
+      if (!spec.required) spec.defaultValue = e.defaultText(*defaults);
       // The schema appends a key by its type (refusing a name declared twice); the binding's
       // spec then replaces the new entry whole.
       schema.required(spec.name, spec.type) = std::move(spec);
