@@ -2,6 +2,7 @@
 
 #include <strata/errors.h>
 #include <strata/outputs.h>
+#include <strata/param_binding.h>
 #include <strata/registry.h>
 
 #include <mrpt/core/bits_math.h>
@@ -34,154 +35,203 @@ bool finitePose(const mrpt::poses::CPose3D& p) {
 
 }  // namespace
 
-ParamSchema OccupancyGridMapper::schema() {
-  ParamSchema s;
-  s.labels("labels", "")
-      .describe("Sensor labels of the 2D scans to insert; empty: every CObservation2DRangeScan");
-  s.string("product", "grid").describe("Published as <instance>.<product> (COccupancyGridMap2D)");
-  s.real("resolution", 0.05).unitIs("m").range(0.001, 100).describe("Cell size");
-  s.real("x_min", -10).unitIs("m").describe("Initial extent, left edge");
-  s.real("x_max", 10).unitIs("m").describe("Initial extent, right edge");
-  s.real("y_min", -10).unitIs("m").describe("Initial extent, bottom edge");
-  s.real("y_max", 10).unitIs("m").describe("Initial extent, top edge");
-  s.boolean("auto_grow", true)
-      .describe("Grow the grid as scans reach beyond it (else: crop the result to the extent)");
-  s.real("max_range", 15)
-      .unitIs("m")
-      .min(0.01)
-      .describe("Cells farther than this from the sensor are not updated (MRPT default 15)");
-  s.real("occupied_certainty", 0.65)
-      .range(0.5, 1)
-      .describe("Occupancy of one hit, MRPT maxOccupancyUpdateCertainty (MRPT default 0.65)");
-  s.real("free_certainty", 0)
-      .range(0, 1)
-      .describe(
-          "Freeness of one ray pass, maxFreenessUpdateCertainty; 0 = occupied_certainty "
-          "(MRPT default 0)");
-  s.real("free_certainty_no_echo", 0)
-      .range(0, 1)
-      .describe(
-          "Same for rays without echo, maxFreenessInvalidRanges; 0 = occupied_certainty "
-          "(MRPT default 0)");
-  s.boolean("invalid_ranges_as_free", true)
-      .describe(
-          "Rays without echo clear space up to half the previous valid range (MRPT "
-          "default true)");
-  s.integer("decimation", 1).range(1, 1000).describe("Insert every n-th ray (MRPT default 1)");
-  s.real("horizontal_tolerance", 0.05)
+namespace {
+
+/// Everything the mapper reads. The MRPT options keep MRPT's defaults (the docs say which).
+struct MapperSettings {
+  std::vector<std::string> labels;  ///< empty: every 2D scan
+  std::string product = "grid";
+  GridOptions grid;
+  /// deg; sets grid.insertion.horizontalTolerance (rad, float): MRPT's default 0.05 deg
+  double horizontalToleranceDeg = 0.05;
+  long long maxCells = 200000000;
+  long long publishEvery = 0;
+  std::string basename = "map";
+  int pngCellPixels = 1;
+  grid::RosMapOptions ros;
+};
+
+using strata::ParamBinding;
+
+// MRPT's scan insertion (TInsertionOptions).
+ParamBinding<MapperSettings> insertionKeys() {
+  using S = MapperSettings;
+  using I = Grid::TInsertionOptions;
+  const auto certainties =
+      ParamBinding<I>()
+          .real("max_range", &I::maxDistanceInsertion)
+          .unitIs("m")
+          .min(0.01)
+          .describe("Cells farther than this from the sensor are not updated (MRPT default 15)")
+          .real("occupied_certainty", &I::maxOccupancyUpdateCertainty)
+          .range(0.5, 1)
+          .describe("Occupancy of one hit, MRPT maxOccupancyUpdateCertainty (MRPT default 0.65)")
+          .real("free_certainty", &I::maxFreenessUpdateCertainty)
+          .range(0, 1)
+          .describe(
+              "Freeness of one ray pass, maxFreenessUpdateCertainty; 0 = occupied_certainty "
+              "(MRPT default 0)")
+          .real("free_certainty_no_echo", &I::maxFreenessInvalidRanges)
+          .range(0, 1)
+          .describe(
+              "Same for rays without echo, maxFreenessInvalidRanges; 0 = occupied_certainty "
+              "(MRPT default 0)")
+          .boolean("invalid_ranges_as_free", &I::considerInvalidRangesAsFreeSpace)
+          .describe(
+              "Rays without echo clear space up to half the previous valid range (MRPT "
+              "default true)")
+          .integer("decimation", &I::decimation)
+          .range(1, 1000)
+          .describe("Insert every n-th ray (MRPT default 1)");
+  return ParamBinding<S>()
+      .group(&S::grid, ParamBinding<GridOptions>().group(&GridOptions::insertion, certainties))
+      .real("horizontal_tolerance", &S::horizontalToleranceDeg)
       .unitIs("deg")
       .range(0, 90)
       .describe(
           "Scans whose sensor pitch or roll exceeds this are not inserted (MRPT default "
-          "0.05)");
-  s.boolean("widening_beams", false)
-      .describe("Rays widen with distance instead of being lines (MRPT default false)");
-  std::vector<std::string> methods;
-  for (const auto& m : likelihoodMethods()) methods.push_back(m.first);
-  s.choice("likelihood_method", "likelihood_field_thrun", methods)
-      .describe(
-          "Stored with the grid for localizers that use it (MRPT default "
-          "likelihood_field_thrun)");
-  s.real("lf_std_hit", 0.35)
-      .unitIs("m")
-      .min(1e-4)
-      .describe("Likelihood field: range sigma (MRPT default 0.35)");
-  s.real("lf_max_range", 81)
-      .unitIs("m")
-      .min(0.01)
-      .describe("Likelihood field: maximum sensor range (MRPT default 81)");
-  s.integer("lf_decimation", 5)
-      .range(1, 1000)
-      .describe("Likelihood field: use every n-th point (MRPT default 5)");
-  s.real("lf_max_corrs_distance", 0.3)
-      .unitIs("m")
-      .min(0)
-      .describe("Likelihood field: correspondence search distance (MRPT default 0.3)");
-  s.integer("max_cells", 200000000)
-      .range(1, 4e9)
-      .describe(
-          "A scan that would grow the grid beyond this many cells is a data error (a pose "
-          "far off); 2e8 cells take 400 MB");
-  s.boolean("keep_scans", true)
-      .describe("Keep the scans (compactly) to re-render the grid when past poses are revised");
-  s.integer("publish_every", 0)
-      .range(0, 1000000)
-      .describe(
-          "Also publish a copy of the grid during the run after every this many frames with "
-          "scans (0: only in finalize, at the final poses)");
-  s.outputName("basename", "map")
-      .describe("Output file stem: <basename>.gridmap.gz, .png, .pgm and .yaml");
-  s.integer("png_cell_pixels", 1).range(1, 16).describe("Pixels per cell in the PNG");
-  s.real("ros_occupied_thresh", 0.65)
-      .range(0, 1)
-      .describe("PGM/YAML: p(occupied) at or above this is written occupied (ROS default 0.65)");
-  s.real("ros_free_thresh", 0.196)
-      .range(0, 1)
-      .describe("PGM/YAML: p(occupied) at or below this is written free (ROS default 0.196)");
+          "0.05)")
+      .group(&S::grid, ParamBinding<GridOptions>().group(
+                           &GridOptions::insertion,
+                           ParamBinding<I>()
+                               .boolean("widening_beams", &I::wideningBeamsWithDistance)
+                               .describe("Rays widen with distance instead of being lines (MRPT "
+                                         "default false)")));
+}
+
+// MRPT's likelihood options, stored with the grid (TLikelihoodOptions).
+ParamBinding<GridOptions> likelihoodKeys() {
+  using L = Grid::TLikelihoodOptions;
+  return ParamBinding<GridOptions>().group(
+      &GridOptions::likelihood,
+      ParamBinding<L>()
+          .choice("likelihood_method", &L::likelihoodMethod, likelihoodMethods())
+          .describe("Stored with the grid for localizers that use it (MRPT default "
+                    "likelihood_field_thrun)")
+          .real("lf_std_hit", &L::LF_stdHit)
+          .unitIs("m")
+          .min(1e-4)
+          .describe("Likelihood field: range sigma (MRPT default 0.35)")
+          .real("lf_max_range", &L::LF_maxRange)
+          .unitIs("m")
+          .min(0.01)
+          .describe("Likelihood field: maximum sensor range (MRPT default 81)")
+          .integer("lf_decimation", &L::LF_decimation)
+          .range(1, 1000)
+          .describe("Likelihood field: use every n-th point (MRPT default 5)")
+          .real("lf_max_corrs_distance", &L::LF_maxCorrsDistance)
+          .unitIs("m")
+          .min(0)
+          .describe("Likelihood field: correspondence search distance (MRPT default 0.3)"));
+}
+
+const ParamBinding<MapperSettings>& mapperBinding() {
+  using S = MapperSettings;
+  using G = GridOptions;
+  using R = grid::RosMapOptions;
+  static const auto b =
+      ParamBinding<S>()
+          .labels("labels", &S::labels)
+          .describe("Sensor labels of the 2D scans to insert; empty: every CObservation2DRangeScan")
+          .string("product", &S::product)
+          .describe("Published as <instance>.<product> (COccupancyGridMap2D)")
+          .group(&S::grid,
+                 ParamBinding<G>()
+                     .real("resolution", &G::resolution)
+                     .unitIs("m")
+                     .range(0.001, 100)
+                     .describe("Cell size")
+                     .real("x_min", &G::xMin)
+                     .unitIs("m")
+                     .describe("Initial extent, left edge")
+                     .real("x_max", &G::xMax)
+                     .unitIs("m")
+                     .describe("Initial extent, right edge")
+                     .real("y_min", &G::yMin)
+                     .unitIs("m")
+                     .describe("Initial extent, bottom edge")
+                     .real("y_max", &G::yMax)
+                     .unitIs("m")
+                     .describe("Initial extent, top edge")
+                     .boolean("auto_grow", &G::autoGrow)
+                     .describe("Grow the grid as scans reach beyond it (else: crop the result to "
+                               "the extent)"))
+          .append(insertionKeys())
+          .group(&S::grid, likelihoodKeys())
+          .integer("max_cells", &S::maxCells)
+          .range(1, 4e9)
+          .describe(
+              "A scan that would grow the grid beyond this many cells is a data error (a pose "
+              "far off); 2e8 cells take 400 MB")
+          .group(&S::grid, ParamBinding<G>()
+                               .boolean("keep_scans", &G::keepScans)
+                               .describe("Keep the scans (compactly) to re-render the grid when "
+                                         "past poses are revised"))
+          .integer("publish_every", &S::publishEvery)
+          .range(0, 1000000)
+          .describe(
+              "Also publish a copy of the grid during the run after every this many frames with "
+              "scans (0: only in finalize, at the final poses)")
+          .outputName("basename", &S::basename)
+          .describe("Output file stem: <basename>.gridmap.gz, .png, .pgm and .yaml")
+          .integer("png_cell_pixels", &S::pngCellPixels)
+          .range(1, 16)
+          .describe("Pixels per cell in the PNG")
+          .group(&S::ros, ParamBinding<R>()
+                              .real("ros_occupied_thresh", &R::occupiedThresh)
+                              .range(0, 1)
+                              .describe("PGM/YAML: p(occupied) at or above this is written "
+                                        "occupied (ROS default 0.65)")
+                              .real("ros_free_thresh", &R::freeThresh)
+                              .range(0, 1)
+                              .describe("PGM/YAML: p(occupied) at or below this is written free "
+                                        "(ROS default 0.196)"));
+  return b;
+}
+
+}  // namespace
+
+ParamSchema OccupancyGridMapper::schema() {
+  ParamSchema s;
+  mapperBinding().declare(s);
   return s;
 }
 
 void OccupancyGridMapper::configure(const Params& params) {
   const std::string& file = context().configFile;
   const std::string& section = params.instance();
-  const std::string product = params.getString("product");
-  if (product.empty())
+  const MapperSettings settings = mapperBinding().read(params);
+  if (settings.product.empty())
     throw ConfigError(file, section, "product", "must name the product, e.g. product = grid");
-  productName_ = context().instance + "." + product;
-  basename_ = params.getString("basename");
+  productName_ = context().instance + "." + settings.product;
+  basename_ = settings.basename;
   if (basename_.empty() || basename_.find('/') != std::string::npos)
     throw ConfigError(file, section, "basename", "must be a plain file name stem, e.g. map");
-  for (const auto& l : params.getLabels("labels")) labels_.insert(l);
+  labels_.insert(settings.labels.begin(), settings.labels.end());
 
-  options_.resolution = params.getReal("resolution");
-  options_.xMin = params.getReal("x_min");
-  options_.xMax = params.getReal("x_max");
-  options_.yMin = params.getReal("y_min");
-  options_.yMax = params.getReal("y_max");
+  options_ = settings.grid;
   if (!(options_.xMax - options_.xMin >= options_.resolution))
     throw ConfigError(file, section, "x_max", "x_max must exceed x_min by at least one cell");
   if (!(options_.yMax - options_.yMin >= options_.resolution))
     throw ConfigError(file, section, "y_max", "y_max must exceed y_min by at least one cell");
   const double cells = (options_.xMax - options_.xMin) / options_.resolution *
                        ((options_.yMax - options_.yMin) / options_.resolution);
-  options_.autoGrow = params.getBool("auto_grow");
-  options_.keepScans = params.getBool("keep_scans");
-
   auto& ins = options_.insertion;
-  ins.maxDistanceInsertion = static_cast<float>(params.getReal("max_range"));
-  ins.maxOccupancyUpdateCertainty = static_cast<float>(params.getReal("occupied_certainty"));
-  ins.maxFreenessUpdateCertainty = static_cast<float>(params.getReal("free_certainty"));
-  ins.maxFreenessInvalidRanges = static_cast<float>(params.getReal("free_certainty_no_echo"));
-  for (const char* key : {"free_certainty", "free_certainty_no_echo"}) {
-    const double v = params.getReal(key);
-    if (v != 0 && v < 0.5)
+  for (auto [key, v] : {std::pair{"free_certainty", ins.maxFreenessUpdateCertainty},
+                        std::pair{"free_certainty_no_echo", ins.maxFreenessInvalidRanges}})
+    if (v != 0 && v < 0.5f)
       throw ConfigError(file, section, key,
                         "must be 0 (same as occupied_certainty) or a certainty in [0.5, 1]");
-  }
-  ins.considerInvalidRangesAsFreeSpace = params.getBool("invalid_ranges_as_free");
-  ins.decimation = static_cast<std::uint16_t>(params.getInt("decimation"));
-  ins.horizontalTolerance =
-      static_cast<float>(mrpt::DEG2RAD(params.getReal("horizontal_tolerance")));
-  ins.wideningBeamsWithDistance = params.getBool("widening_beams");
+  ins.horizontalTolerance = static_cast<float>(mrpt::DEG2RAD(settings.horizontalToleranceDeg));
 
-  auto& lik = options_.likelihood;
-  const std::string method = params.getString("likelihood_method");
-  for (const auto& m : likelihoodMethods())
-    if (m.first == method) lik.likelihoodMethod = m.second;
-  lik.LF_stdHit = static_cast<float>(params.getReal("lf_std_hit"));
-  lik.LF_maxRange = static_cast<float>(params.getReal("lf_max_range"));
-  lik.LF_decimation = static_cast<std::uint32_t>(params.getInt("lf_decimation"));
-  lik.LF_maxCorrsDistance = static_cast<float>(params.getReal("lf_max_corrs_distance"));
-
-  ros_.occupiedThresh = params.getReal("ros_occupied_thresh");
-  ros_.freeThresh = params.getReal("ros_free_thresh");
+  ros_ = settings.ros;
   if (!(ros_.freeThresh < ros_.occupiedThresh))
     throw ConfigError(
         file, section, "ros_free_thresh",
         "must be below ros_occupied_thresh (" + params.values().at("ros_occupied_thresh") + ")");
-  cellPixels_ = static_cast<int>(params.getInt("png_cell_pixels"));
-  publishEvery_ = params.getInt("publish_every");
-  maxCells_ = static_cast<double>(params.getInt("max_cells"));
+  cellPixels_ = settings.pngCellPixels;
+  publishEvery_ = settings.publishEvery;
+  maxCells_ = static_cast<double>(settings.maxCells);
   if (cells > maxCells_)
     throw ConfigError(file, section, "max_cells",
                       "the initial extent alone needs " + std::to_string(std::llround(cells)) +
