@@ -153,6 +153,17 @@ class ParamBinding {
         [set, key](const Params& p, T& t) { set(t, p.getReal(key)); });
   }
 
+  /// A real key filling element `index` of an array member (std::array<double, N> or
+  /// double[N]): one key per layer bound, say.
+  template <class Array>
+  ParamBinding& realAt(const std::string& key, Array T::*member, std::size_t index) {
+    static_assert(std::is_same_v<std::decay_t<decltype((std::declval<T&>().*member)[0])>, double>,
+                  "realAt() binds an element of an array of doubles");
+    return real(
+        key, [member, index](const T& t) { return (t.*member)[index]; },
+        [member, index](T& t, double v) { (t.*member)[index] = v; });
+  }
+
   /// An angle: degrees in the INI (and the docs' default), radians in the member. Declare the
   /// unit ("deg", "deg/m") with unitIs(); the range is in degrees.
   ParamBinding& angle(const std::string& key, double T::*member) {

@@ -306,3 +306,26 @@ TEST(ParamBinding, AnOptionalPoseIsUnsetWhenTheKeyIsEmpty) {
   EXPECT_NEAR(m.front->yaw(), M_PI / 2, 1e-12);
   EXPECT_FALSE(m.rear.has_value());
 }
+
+namespace {
+struct Bands {
+  std::array<double, 2> bounds{0.6, 0.85};
+  double limits[2] = {1.2, 1.6};
+};
+}  // namespace
+
+TEST(ParamBinding, RealAtBindsOneElementOfAnArray) {
+  const auto b = ParamBinding<Bands>()
+                     .realAt("low", &Bands::bounds, 0)
+                     .realAt("high", &Bands::bounds, 1)
+                     .realAt("top", &Bands::limits, 1);
+  ParamSchema s;
+  b.declare(s);
+  EXPECT_EQ(*s.find("low")->defaultValue, "0.6");
+  EXPECT_EQ(*s.find("top")->defaultValue, "1.6");
+  const Bands r = b.read(resolveParams(s, {{"high", "0.9"}, {"top", "2"}}, "sec", "", ""));
+  EXPECT_EQ(r.bounds[0], 0.6);
+  EXPECT_EQ(r.bounds[1], 0.9);
+  EXPECT_EQ(r.limits[0], 1.2);
+  EXPECT_EQ(r.limits[1], 2.0);
+}
