@@ -11,29 +11,21 @@ using strata::ParamBinding;
 // Sec. IV-A: the layer maps from the voxels and the LRF grid.
 ParamBinding<LayerOptions> layerMapKeys() {
   using L = LayerOptions;
-  const auto bound = [](int i) {
-    return std::make_pair([i](const L& o) { return o.bounds[i]; },
-                          [i](L& o, double v) { o.bounds[i] = v; });
-  };
-  const auto [b0get, b0set] = bound(0);
-  const auto [b1get, b1set] = bound(1);
-  const auto [b2get, b2set] = bound(2);
-  const auto [b3get, b3set] = bound(3);
   return ParamBinding<L>()
       .real("cell", &L::cell)
       .unitIs("m")
       .range(0.005, 1)
       .describe("Layer map cell; every pixel distance below is in these cells (Sec. IV-C: 5 cm)")
-      .real("layer1_bottom", b0get, b0set)
+      .realAt("layer1_bottom", &L::bounds, 0)
       .unitIs("m")
       .describe("Layer 1 from here (Sec. IV-A: 60 cm); layer 0 (LRF) is below")
-      .real("layer2_bottom", b1get, b1set)
+      .realAt("layer2_bottom", &L::bounds, 1)
       .unitIs("m")
       .describe("Layer 1 / layer 2 bound (Sec. IV-A: 85 cm)")
-      .real("layer3_bottom", b2get, b2set)
+      .realAt("layer3_bottom", &L::bounds, 2)
       .unitIs("m")
       .describe("Layer 2 / layer 3 bound (Sec. IV-A: 120 cm)")
-      .real("layer3_top", b3get, b3set)
+      .realAt("layer3_top", &L::bounds, 3)
       .unitIs("m")
       .describe("Top of layer 3 (Sec. IV-A: 160 cm)")
       .integer("min_voxels", &L::minVoxels)
