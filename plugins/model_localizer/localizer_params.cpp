@@ -18,14 +18,6 @@ using strata::ParamBinding;
 // Sec. VII: the distance distributions of the model and the local map.
 ParamBinding<GeometryOptions> geometryKeys() {
   using G = GeometryOptions;
-  const auto bound = [](int i) {
-    return std::make_pair([i](const G& g) { return g.layerBounds[i]; },
-                          [i](G& g, double v) { g.layerBounds[i] = v; });
-  };
-  const auto [l1get, l1set] = bound(0);
-  const auto [l2get, l2set] = bound(1);
-  const auto [l3get, l3set] = bound(2);
-  const auto [topGet, topSet] = bound(3);
   return ParamBinding<G>()
       .integer("angular_bins", &G::bins)
       .range(8, 7200)
@@ -34,16 +26,16 @@ ParamBinding<GeometryOptions> geometryKeys() {
       .unitIs("m")
       .range(0.1, 50)
       .describe("segments and local points within this distance of the robot (Sec. VII: 3 m)")
-      .real("layer1_min", l1get, l1set)
+      .realAt("layer1_min", &G::layerBounds, 0)
       .unitIs("m")
       .describe("bottom of layer 1; below is layer 0, the LRF's (Sec. IV-A: 60 cm)")
-      .real("layer2_min", l2get, l2set)
+      .realAt("layer2_min", &G::layerBounds, 1)
       .unitIs("m")
       .describe("bottom of layer 2 (Sec. IV-A: 85 cm)")
-      .real("layer3_min", l3get, l3set)
+      .realAt("layer3_min", &G::layerBounds, 2)
       .unitIs("m")
       .describe("bottom of layer 3 (Sec. IV-A: 120 cm)")
-      .real("layer3_max", topGet, topSet)
+      .realAt("layer3_max", &G::layerBounds, 3)
       .unitIs("m")
       .describe("top of layer 3 (Sec. IV-A: 160 cm)")
       .real("min_point_range", &G::minPointRange)
