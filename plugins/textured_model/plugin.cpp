@@ -99,14 +99,7 @@ ParamBinding<SurfaceSettings> surfaceKeys(const std::string& which) {
 ParamBinding<MapperSettings> textureKeys() {
   using M = MapperSettings;
   using E = ExtractionOptions;
-  const auto band = [](int i) {
-    return std::make_pair([i](const M& m) { return m.bands.bounds[i]; },
-                          [i](M& m, double v) { m.bands.bounds[i] = v; });
-  };
-  const auto [b0get, b0set] = band(0);
-  const auto [b1get, b1set] = band(1);
-  const auto [b2get, b2set] = band(2);
-  const auto [b3get, b3set] = band(3);
+  using B = LayerBands;
   return ParamBinding<M>()
       .group(&M::extraction,
              ParamBinding<E>()
@@ -124,18 +117,21 @@ ParamBinding<MapperSettings> textureKeys() {
                            "that sees them (not in the paper)"))
       .string("unseen_color", &M::unseenColour)
       .describe("R,G,B of texels no view sees")
-      .real("layer1_bottom", b0get, b0set)
-      .unitIs("m")
-      .describe("Segment layer from its height band: layer 1 from here (Sec. IV-A: 60 cm)")
-      .real("layer2_bottom", b1get, b1set)
-      .unitIs("m")
-      .describe("Layer 2 from here (Sec. IV-A: 85 cm)")
-      .real("layer3_bottom", b2get, b2set)
-      .unitIs("m")
-      .describe("Layer 3 from here (Sec. IV-A: 120 cm)")
-      .real("layer3_top", b3get, b3set)
-      .unitIs("m")
-      .describe("Top of layer 3 (Sec. IV-A: 160 cm)");
+      .group(
+          &M::bands,
+          ParamBinding<B>()
+              .realAt("layer1_bottom", &B::bounds, 0)
+              .unitIs("m")
+              .describe("Segment layer from its height band: layer 1 from here (Sec. IV-A: 60 cm)")
+              .realAt("layer2_bottom", &B::bounds, 1)
+              .unitIs("m")
+              .describe("Layer 2 from here (Sec. IV-A: 85 cm)")
+              .realAt("layer3_bottom", &B::bounds, 2)
+              .unitIs("m")
+              .describe("Layer 3 from here (Sec. IV-A: 120 cm)")
+              .realAt("layer3_top", &B::bounds, 3)
+              .unitIs("m")
+              .describe("Top of layer 3 (Sec. IV-A: 160 cm)"));
 }
 
 // Sec. VI: floor and ceiling; Figs. 9-10: rendered views.
