@@ -7,5 +7,5 @@ strata_add_core(layered_contours
   LIBRARIES mrpt::maps mrpt::math opencv_core opencv_imgproc)
 target_include_directories(strata_layered_contours_core PUBLIC ${OpenCV_INCLUDE_DIRS})
 
-strata_add_plugin(layered_contours SOURCES plugin.cpp
+strata_add_plugin(layered_contours SOURCES plugin.cpp contour_params.cpp
   LIBRARIES strata_layered_contours_core opencv_imgcodecs mrpt::maps)
