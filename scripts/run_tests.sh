@@ -1,12 +1,17 @@
 #!/usr/bin/env bash
 # Set up (install missing Debian packages, build everything) and run the whole test suite through
-# ctest, then every test but the long `system` ones again under AddressSanitizer +
-# UndefinedBehaviorSanitizer (a second build with clang at -O1 without debug info, of the test
-# targets and the libraries they load only; any sanitizer report fails its test), then every
-# parser's fuzz target for a short fixed budget (clang + libFuzzer, tests/fuzz/README.md).
-# Set STRATA_SKIP_SANITIZERS=1 to skip the second part, STRATA_SKIP_FUZZ=1 the third;
-# STRATA_FUZZ_SECONDS (default 8) is each target's budget. Each step prints its wall time (the
-# whole run must stay under 30 minutes on 2 cores).
+# ctest, each test compiled and run once:
+#   1. the Release build (gcc) of the command, every plugin, the benchmarks and the long `system`
+#      tests, which run there;
+#   2. a second build with clang at -O1 (line tables only) under AddressSanitizer +
+#      UndefinedBehaviorSanitizer, of every other test and the libraries they load: those tests
+#      run there (any sanitizer report fails its test);
+#   3. in that same build, every parser's libFuzzer target (its libraries are instrumented for
+#      the fuzzer's coverage too), run for a short fixed budget (tests/fuzz/README.md).
+# STRATA_SKIP_SANITIZERS=1 skips 2 and runs every test in the Release build instead (the fuzz
+# targets then get a build folder of their own); STRATA_SKIP_FUZZ=1 skips 3; STRATA_FUZZ_SECONDS
+# (default 8) is each fuzz target's budget. Each step prints its wall time: the whole run must
+# stay under 30 minutes on 2 cores.
 set -euo pipefail
 source "$(dirname "$0")/common.sh"
 step_start=$SECONDS
@@ -14,33 +19,46 @@ step_done() {
   echo "== run_tests: $1 took $((SECONDS - step_start)) s (total $SECONDS s)"
   step_start=$SECONDS
 }
+sanitize=1 fuzz=1
+[ "${STRATA_SKIP_SANITIZERS:-0}" = "1" ] && sanitize=0
+[ "${STRATA_SKIP_FUZZ:-0}" = "1" ] && fuzz=0
+fuzz_seconds="${STRATA_FUZZ_SECONDS:-8}"
+fuzz_plugins="carmen_source;rawlog_source;scan_import;sim_world;ros1;mcap"
+
 strata_install_dependencies
 step_done "installing dependencies"
-strata_build -DSTRATA_BUILD_TESTS=ON -DSTRATA_BUILD_BENCH=ON
+release_tests=system
+[ $sanitize = 0 ] && release_tests=all
+strata_build -DSTRATA_BUILD_TESTS=ON -DSTRATA_BUILD_BENCH=ON -DSTRATA_TESTS=$release_tests
 step_done "the Release build"
 ctest --test-dir "$STRATA_BUILD_DIR" -j "$STRATA_JOBS" --output-on-failure --timeout 900
-step_done "the Release tests"
+step_done "the Release tests ($release_tests)"
 
-if [ "${STRATA_SKIP_SANITIZERS:-0}" != "1" ]; then
+if [ $sanitize = 1 ]; then
   asan_dir="${STRATA_BUILD_DIR}-sanitize"
+  fuzz_flag=OFF targets=(strata_sanitized_tests)
+  [ $fuzz = 1 ] && fuzz_flag=ON targets+=(strata_fuzz)
   cmake -S "$STRATA_ROOT" -B "$asan_dir" -DCMAKE_CXX_COMPILER=clang++ \
     -DCMAKE_BUILD_TYPE=Release "-DCMAKE_CXX_FLAGS_RELEASE=-O1 -DNDEBUG" -DSTRATA_SANITIZE=ON \
-    -DSTRATA_BUILD_BENCH=OFF >/dev/null
-  cmake --build "$asan_dir" -j "$STRATA_JOBS" --target strata_sanitized_tests
+    -DSTRATA_BUILD_BENCH=OFF -DSTRATA_TESTS=all -DSTRATA_BUILD_FUZZ=$fuzz_flag \
+    "-DSTRATA_FUZZ_SECONDS=$fuzz_seconds" >/dev/null
+  cmake --build "$asan_dir" -j "$STRATA_JOBS" --target "${targets[@]}"
   step_done "the sanitizer build"
   ASAN_OPTIONS=detect_leaks=1:abort_on_error=0 UBSAN_OPTIONS=print_stacktrace=1 \
-    ctest --test-dir "$asan_dir" -LE system -j "$STRATA_JOBS" --output-on-failure --timeout 900
+    ctest --test-dir "$asan_dir" -LE 'system|fuzz' -j "$STRATA_JOBS" --output-on-failure \
+    --timeout 900
   step_done "the sanitizer tests"
-fi
-
-if [ "${STRATA_SKIP_FUZZ:-0}" != "1" ]; then
+  fuzz_dir=$asan_dir
+elif [ $fuzz = 1 ]; then
   fuzz_dir="${STRATA_BUILD_DIR}-fuzz"
   cmake -S "$STRATA_ROOT" -B "$fuzz_dir" -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_BUILD_TYPE=Release \
     -DSTRATA_BUILD_FUZZ=ON -DSTRATA_BUILD_TESTS=OFF -DSTRATA_BUILD_BENCH=OFF \
-    "-DSTRATA_PLUGINS=carmen_source;rawlog_source;scan_import;sim_world;ros1;mcap" \
-    "-DSTRATA_FUZZ_SECONDS=${STRATA_FUZZ_SECONDS:-8}" >/dev/null
+    "-DSTRATA_PLUGINS=$fuzz_plugins" "-DSTRATA_FUZZ_SECONDS=$fuzz_seconds" >/dev/null
   cmake --build "$fuzz_dir" -j "$STRATA_JOBS" --target strata_fuzz
   step_done "the fuzz build"
+fi
+
+if [ $fuzz = 1 ]; then
   ctest --test-dir "$fuzz_dir" -L fuzz -j "$STRATA_JOBS" --output-on-failure
   step_done "the fuzz runs"
 fi

@@ -6,6 +6,14 @@ set(STRATA_SHARED_DATASETS ${PROJECT_SOURCE_DIR}/../shared/datasets)
 set(STRATA_MRPT_DATASETS /usr/share/mrpt/datasets)
 # Fake and broken plugin libraries (tests/fixtures), one folder each.
 set(STRATA_FIXTURE_DIR ${CMAKE_CURRENT_BINARY_DIR}/fixtures)
+# Which tests this build folder builds and registers: `all`, or `system` only, as CI's Release
+# build does (scripts/run_tests.sh): there every other test is built and run by the sanitizer
+# build alone, so that each test is compiled and run once in CI.
+set(STRATA_TESTS "all" CACHE STRING "Tests to build and register: 'all' or 'system'")
+set_property(CACHE STRATA_TESTS PROPERTY STRINGS all system)
+if(NOT STRATA_TESTS MATCHES "^(all|system)$")
+  message(FATAL_ERROR "STRATA_TESTS is '${STRATA_TESTS}': expected 'all' or 'system'")
+endif()
 
 # strata_add_test(<name> SOURCES <files...> [LIBRARIES <targets...>] [LABELS <labels...>]
 #                 [PROPERTIES <ctest properties of every test case...>]
@@ -16,7 +24,8 @@ set(STRATA_FIXTURE_DIR ${CMAKE_CURRENT_BINARY_DIR}/fixtures)
 # cases are unit or integration tests: they get the label `system`. (One label only: a list
 # value inside gtest_discover_tests' PROPERTIES is split into separate properties.) CI runs
 # everything in the Release build, and everything but `system` again under ASan + UBSan (target
-# strata_sanitized_tests, `ctest -LE system`).
+# strata_sanitized_tests, `ctest -LE system`); with STRATA_TESTS=system a build folder builds
+# and registers only the `system` tests and cases (the others stay targets outside `all`).
 function(strata_add_test name)
   cmake_parse_arguments(ARG "SDK" "" "SOURCES;LIBRARIES;LABELS;PROPERTIES;SYSTEM_CASES" ${ARGN})
   add_executable(${name} ${ARG_SOURCES})
@@ -35,6 +44,16 @@ function(strata_add_test name)
   # A sanitizer build leaves the long system tests to the Release build: strata_sanitized_tests
   # does not build them, so they are not registered with ctest either (no _NOT_BUILT entries).
   if(STRATA_SANITIZE AND "system" IN_LIST ARG_LABELS)
+    return()
+  endif()
+  if(STRATA_TESTS STREQUAL "system" AND NOT "system" IN_LIST ARG_LABELS)
+    if(ARG_SYSTEM_CASES)
+      list(JOIN ARG_SYSTEM_CASES ":" system_cases)
+      gtest_discover_tests(${name} TEST_FILTER "${system_cases}"
+        PROPERTIES LABELS system ${ARG_PROPERTIES} DISCOVERY_TIMEOUT 60)
+    else()
+      set_target_properties(${name} PROPERTIES EXCLUDE_FROM_ALL TRUE)
+    endif()
     return()
   endif()
   if(ARG_SYSTEM_CASES)

@@ -13,7 +13,7 @@ set_tests_properties(datasets.generate_rawlogs PROPERTIES
   LABELS system FIXTURES_SETUP generated_rawlogs TIMEOUT 900)
 
 # The generated config reference must match the schemas (only meaningful with every plugin).
-if(STRATA_PLUGINS STREQUAL "all")
+if(STRATA_PLUGINS STREQUAL "all" AND STRATA_TESTS STREQUAL "all")
   add_test(NAME docs.config_reference_is_current
     COMMAND ${CMAKE_COMMAND} -DSTRATA=$<TARGET_FILE:strata>
             -DEXPECTED=${PROJECT_SOURCE_DIR}/docs/config-reference.md

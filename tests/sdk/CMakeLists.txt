@@ -19,6 +19,9 @@ endif()
 
 # The CMake helpers refuse a plugin or a core that links another plugin's private core.
 foreach(which plugin core)
+  if(NOT STRATA_TESTS STREQUAL "all")  # unit tests: not in a build of the system tests only
+    break()
+  endif()
   add_test(NAME sdk.${which}_links_other_core_refused
     COMMAND ${CMAKE_COMMAND} -S ${CMAKE_CURRENT_SOURCE_DIR}/other_core_refused
             -B ${CMAKE_CURRENT_BINARY_DIR}/other_core_refused_${which} -DWHICH=${which}
