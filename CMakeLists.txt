@@ -32,9 +32,16 @@ if(STRATA_BUILD_FUZZ)
     message(FATAL_ERROR "STRATA_BUILD_FUZZ needs clang's libFuzzer: configure a separate build "
                         "folder with -DCMAKE_CXX_COMPILER=clang++ (tests/fuzz/README.md)")
   endif()
-  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined
-                      -fno-omit-frame-pointer -O1 -gline-tables-only)
-  add_link_options(-fsanitize=address,undefined)
+  if(STRATA_SANITIZE)
+    # CI's sanitizer folder (scripts/run_tests.sh): ASan + UBSan are on everywhere already;
+    # libFuzzer's coverage goes only on the libraries the fuzz targets call
+    # (tests/fuzz/CMakeLists.txt), so the other sanitized tests run without it.
+  else()
+    add_compile_options(-fsanitize=fuzzer-no-link,address,undefined
+                        -fno-sanitize-recover=undefined -fno-omit-frame-pointer -O1
+                        -gline-tables-only)
+    add_link_options(-fsanitize=address,undefined)
+  endif()
 endif()
 
 # Where the build tree puts plugin libraries; the host searches it first.

@@ -6,8 +6,9 @@
 #   2. a second build with clang at -O1 (line tables only) under AddressSanitizer +
 #      UndefinedBehaviorSanitizer, of every other test and the libraries they load: those tests
 #      run there (any sanitizer report fails its test);
-#   3. in that same build, every parser's libFuzzer target (its libraries are instrumented for
-#      the fuzzer's coverage too), run for a short fixed budget (tests/fuzz/README.md).
+#   3. in that same build, every parser's libFuzzer target (the libraries they call are
+#      instrumented for the fuzzer's coverage too), run for a short fixed budget
+#      (tests/fuzz/README.md).
 # STRATA_SKIP_SANITIZERS=1 skips 2 and runs every test in the Release build instead (the fuzz
 # targets then get a build folder of their own); STRATA_SKIP_FUZZ=1 skips 3; STRATA_FUZZ_SECONDS
 # (default 8) is each fuzz target's budget. Each step prints its wall time: the whole run must

@@ -6,6 +6,17 @@ find_package(ZLIB REQUIRED)
 find_package(BZip2 REQUIRED)
 find_package(GTest REQUIRED)
 
+# In a sanitizer build folder (STRATA_SANITIZE=ON too, as CI has it) only the libraries the
+# targets call get libFuzzer's coverage (and line tables for the findings' stack traces).
+if(STRATA_SANITIZE)
+  foreach(lib strata_framework strata_rosmsg strata_carmen_source_core strata_rawlog_source_core
+              strata_scan_import_core strata_sim_world_core strata_ros1_core strata_mcap_core)
+    if(TARGET ${lib})
+      target_compile_options(${lib} PRIVATE -fsanitize=fuzzer-no-link -gline-tables-only)
+    endif()
+  endforeach()
+endif()
+
 set(STRATA_FUZZ_SEEDS ${CMAKE_CURRENT_BINARY_DIR}/seeds)
 set(STRATA_FUZZ_SECONDS 15 CACHE STRING "Seconds each fuzz target runs under ctest")
 
