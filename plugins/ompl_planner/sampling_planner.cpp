@@ -145,75 +145,101 @@ bool sameEnds(const std::vector<Point>& p, const Point& start, const Point& goal
   return p.size() >= 2 && near(p.front(), start) && near(p.back(), goal);
 }
 
-}  // namespace
-
-SamplingPlan planWithOmpl(const CostGrid& grid, const Point& start, const Point& goal,
-                          double timeBudget, const SamplingParams& params) {
-  const auto t0 = Clock::now();
-  SamplingPlan plan;
-  plan.plannerName = plannerTypeName(params.planner);
+/// The end points' and (with reachability_check) the flood fill's verdicts before any search;
+/// false with the plan's status and message set.
+bool checkBeforeSearch(const CostGrid& grid, const Point& start, const Point& goal,
+                       const SamplingParams& params, Clock::time_point t0, SamplingPlan& plan) {
   const grid::EndpointCheck ends = grid::checkEndpoints(grid, start, goal);
   if (ends.status != PlanStatus::Found) {
     plan.status = ends.status;
     plan.message = ends.message;
-    return plan;
+    return false;
   }
-  if (params.reachabilityCheck) {
-    const bool ok = reachable(grid, start, goal, &plan.reachableCells);
-    plan.reachabilitySeconds = seconds(t0, Clock::now());
-    if (!ok) {
-      char buf[200];
-      std::snprintf(buf, sizeof buf,
-                    "the goal is not reachable: the %zu cells connected to the start do not "
-                    "include it (lethal cells, safe zone and map borders enclose it)",
-                    plan.reachableCells);
-      plan.status = PlanStatus::NoPath;
-      plan.message = buf;
-      return plan;
-    }
-  }
+  if (!params.reachabilityCheck) return true;
+  const bool ok = reachable(grid, start, goal, &plan.reachableCells);
+  plan.reachabilitySeconds = seconds(t0, Clock::now());
+  if (ok) return true;
+  char buf[200];
+  std::snprintf(buf, sizeof buf,
+                "the goal is not reachable: the %zu cells connected to the start do not "
+                "include it (lethal cells, safe zone and map borders enclose it)",
+                plan.reachableCells);
+  plan.status = PlanStatus::NoPath;
+  plan.message = buf;
+  return false;
+}
 
-  LevelGuard level(params.log);
+/// What the search's intermediate-solution callback records while it runs.
+struct SearchRecord {
+  std::atomic<std::size_t> reported{0};
+  std::atomic<double> first{-1.0};  ///< seconds from the call's start to the first solution
+};
+
+/// The planning problem, set up: space, start and goal, objective, planner.
+struct Problem {
+  ob::SpaceInformationPtr si;
+  std::shared_ptr<ob::ProblemDefinition> pdef;
+  ob::OptimizationObjectivePtr objective;
+  ob::PlannerPtr planner;
+  Clock::time_point solveStart;  ///< when the set-up ended
+};
+
+Problem makeProblem(const CostGrid& grid, const Point& start, const Point& goal,
+                    const SamplingParams& params, Clock::time_point t0, SearchRecord& record,
+                    SamplingPlan& plan) {
   const auto tSetup = Clock::now();
   seedOmpl(params.seed);
-  const ob::SpaceInformationPtr si = makeSpaceInformation(grid);
-  ob::ScopedState<> s(si->getStateSpace()), g(si->getStateSpace());
+  Problem pr;
+  pr.si = makeSpaceInformation(grid);
+  ob::ScopedState<> s(pr.si->getStateSpace()), g(pr.si->getStateSpace());
   s[0] = start.x;
   s[1] = start.y;
   g[0] = goal.x;
   g[1] = goal.y;
-  auto pdef = std::make_shared<ob::ProblemDefinition>(si);
-  pdef->setStartAndGoalStates(s, g, 1e-9);
-  ob::OptimizationObjectivePtr objective;
+  pr.pdef = std::make_shared<ob::ProblemDefinition>(pr.si);
+  pr.pdef->setStartAndGoalStates(s, g, 1e-9);
   // BIT* with GridCostObjective stops at 0 iterations in OMPL 1.5.2 (cause not found: the same
   // objective works with RRT*, informed RRT* and PRM*), so BIT* always minimises the length.
   plan.objectiveUsed =
       params.planner == PlannerType::BitStar ? Objective::Length : params.objective;
   if (plan.objectiveUsed == Objective::Cost)
-    objective = std::make_shared<GridCostObjective>(si, grid);
+    pr.objective = std::make_shared<GridCostObjective>(pr.si, grid);
   else
-    objective = std::make_shared<ob::PathLengthOptimizationObjective>(si);
-  pdef->setOptimizationObjective(objective);
-
-  std::atomic<std::size_t> reported{0};
-  std::atomic<double> first{-1.0};
-  pdef->setIntermediateSolutionCallback(
-      [&](const ob::Planner*, const std::vector<const ob::State*>&, const ob::Cost) {
-        if (first.load() < 0) first = seconds(t0, Clock::now());
-        ++reported;
+    pr.objective = std::make_shared<ob::PathLengthOptimizationObjective>(pr.si);
+  pr.pdef->setOptimizationObjective(pr.objective);
+  pr.pdef->setIntermediateSolutionCallback(
+      [&record, t0](const ob::Planner*, const std::vector<const ob::State*>&, const ob::Cost) {
+        if (record.first.load() < 0) record.first = seconds(t0, Clock::now());
+        ++record.reported;
       });
-  const ob::PlannerPtr planner = makePlanner(si, params);
-  plan.plannerName = planner->getName();
-  planner->setProblemDefinition(pdef);
-  planner->setup();
-  const auto tSolve = Clock::now();
-  plan.setupSeconds = seconds(tSetup, tSolve);
+  pr.planner = makePlanner(pr.si, params);
+  plan.plannerName = pr.planner->getName();
+  pr.planner->setProblemDefinition(pr.pdef);
+  pr.planner->setup();
+  pr.solveStart = Clock::now();
+  plan.setupSeconds = seconds(tSetup, pr.solveStart);
+  return pr;
+}
 
-  // The budget counts from the start of this call; the search gets what is left (at least a
-  // little, so that a tiny budget still reports Timeout from the search).
+/// The search's solution if it is an exact path from start to goal.
+std::shared_ptr<og::PathGeometric> exactPath(const Problem& pr, const Point& start,
+                                             const Point& goal) {
+  if (!pr.pdef->hasSolution()) return nullptr;
+  auto p = std::dynamic_pointer_cast<og::PathGeometric>(pr.pdef->getSolutionPath());
+  if (!p || !sameEnds(toPoints(*p), start, goal)) return nullptr;
+  return p;
+}
+
+/// Runs the planner until the budget (counted from t0) or the iteration limit is spent; fills
+/// the plan's search figures. Returns whether the iteration limit ended it.
+bool solveWithinBudget(const Problem& pr, const Point& start, const Point& goal, double timeBudget,
+                       const SamplingParams& params, Clock::time_point t0, SearchRecord& record,
+                       SamplingPlan& plan) {
+  // The search gets what is left of the budget (at least a little, so that a tiny budget still
+  // reports Timeout from the search).
   const auto deadline = std::max(
       t0 + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(timeBudget)),
-      tSolve + std::chrono::microseconds(100));
+      pr.solveStart + std::chrono::microseconds(100));
   std::atomic<std::uint64_t> evals{0};
   const std::uint64_t maxIter = params.maxIterations;
   std::atomic<bool> iterationLimitHit{false};
@@ -225,51 +251,89 @@ SamplingPlan planWithOmpl(const CostGrid& grid, const Point& start, const Point&
     }
     return Clock::now() >= deadline;
   });
-
-  auto exactPath = [&]() -> std::shared_ptr<og::PathGeometric> {
-    if (!pdef->hasSolution()) return nullptr;
-    auto p = std::dynamic_pointer_cast<og::PathGeometric>(pdef->getSolutionPath());
-    if (!p || !sameEnds(toPoints(*p), start, goal)) return nullptr;
-    return p;
-  };
-
   if (params.planner == PlannerType::PrmStar) {
     // PRM* reports no intermediate solutions: a first solve that stops at any solution (cost
     // threshold +inf) times the first one, a second solve grows the same roadmap for the rest
     // of the budget.
-    const ob::Cost threshold = objective->getCostThreshold();
-    objective->setCostThreshold(objective->infiniteCost());
-    planner->solve(ptc);
-    objective->setCostThreshold(threshold);
-    if (exactPath()) {
-      first = seconds(t0, Clock::now());
-      ++reported;
-      if (!ptc()) planner->solve(ptc);
+    const ob::Cost threshold = pr.objective->getCostThreshold();
+    pr.objective->setCostThreshold(pr.objective->infiniteCost());
+    pr.planner->solve(ptc);
+    pr.objective->setCostThreshold(threshold);
+    if (exactPath(pr, start, goal)) {
+      record.first = seconds(t0, Clock::now());
+      ++record.reported;
+      if (!ptc()) pr.planner->solve(ptc);
     }
   } else {
-    planner->solve(ptc);
-    if (first.load() < 0 && exactPath()) {
-      first = seconds(t0, Clock::now());  // RRT-Connect stops at its first solution
-      ++reported;
+    pr.planner->solve(ptc);
+    if (record.first.load() < 0 && exactPath(pr, start, goal)) {
+      record.first = seconds(t0, Clock::now());  // RRT-Connect stops at its first solution
+      ++record.reported;
     }
   }
-  plan.solveSeconds = seconds(tSolve, Clock::now());
+  plan.solveSeconds = seconds(pr.solveStart, Clock::now());
   plan.iterations = evals.load();
-  plan.solutionsReported = reported.load();
+  plan.solutionsReported = record.reported.load();
   {
-    ob::PlannerData data(si);
-    planner->getPlannerData(data);
+    ob::PlannerData data(pr.si);
+    pr.planner->getPlannerData(data);
     plan.graphVertices = data.numVertices();
   }
-  plan.motionChecks = si->getMotionValidator()->getCheckedMotionCount();
+  plan.motionChecks = pr.si->getMotionValidator()->getCheckedMotionCount();
+  return iterationLimitHit;
+}
 
-  const auto solution = exactPath();
+/// OMPL's simplification of the solution, kept when its ends stay, it passes the collision
+/// re-check and it is no worse than the planner's path by the objective used.
+void simplifyPath(const Problem& pr, const og::PathGeometric& solution, const CostGrid& grid,
+                  const Point& start, const Point& goal, SamplingPlan& plan) {
+  const auto tSimp = Clock::now();
+  og::PathGeometric simplified(solution);
+  og::PathSimplifier simplifier(pr.si, ob::GoalPtr(), pr.objective);
+  simplifier.simplifyMax(simplified);
+  std::vector<Point> pts = toPoints(simplified);
+  plan.simplifySeconds = seconds(tSimp, Clock::now());
+  const double len = grid::polylineLength(pts);
+  const double cost = polylineCost(grid, pts);
+  const double tol = 1e-9;
+  if (!sameEnds(pts, start, goal)) {
+    plan.simplificationNote = "the simplified path moved an end point";
+  } else if (!grid::polylineFree(grid, pts)) {
+    plan.simplificationNote = "the simplified path failed the collision re-check";
+  } else if (plan.objectiveUsed == Objective::Cost && cost > plan.rawCost * (1 + tol)) {
+    plan.simplificationNote = "the simplified path costs more than the planner's";
+  } else if (plan.objectiveUsed == Objective::Length && len > plan.rawLength * (1 + tol)) {
+    plan.simplificationNote = "the simplified path is longer than the planner's";
+  } else {
+    plan.path = std::move(pts);
+    plan.length = len;
+    plan.cost = cost;
+    plan.simplified = true;
+  }
+}
+
+}  // namespace
+
+SamplingPlan planWithOmpl(const CostGrid& grid, const Point& start, const Point& goal,
+                          double timeBudget, const SamplingParams& params) {
+  const auto t0 = Clock::now();
+  SamplingPlan plan;
+  plan.plannerName = plannerTypeName(params.planner);
+  if (!checkBeforeSearch(grid, start, goal, params, t0, plan)) return plan;
+
+  LevelGuard level(params.log);
+  SearchRecord record;
+  const Problem pr = makeProblem(grid, start, goal, params, t0, record, plan);
+  const bool iterationLimitHit =
+      solveWithinBudget(pr, start, goal, timeBudget, params, t0, record, plan);
+
+  const auto solution = exactPath(pr, start, goal);
   if (!solution) {
     char buf[256];
     if (iterationLimitHit)
       std::snprintf(buf, sizeof buf,
                     "%s found no path within its limit of %llu iterations (%.3f s, %zu vertices)",
-                    plan.plannerName.c_str(), static_cast<unsigned long long>(maxIter),
+                    plan.plannerName.c_str(), static_cast<unsigned long long>(params.maxIterations),
                     plan.solveSeconds, plan.graphVertices);
     else
       std::snprintf(buf, sizeof buf,
@@ -280,7 +344,7 @@ SamplingPlan planWithOmpl(const CostGrid& grid, const Point& start, const Point&
     plan.firstSolutionSeconds = -1;
     return plan;
   }
-  plan.firstSolutionSeconds = first.load();
+  plan.firstSolutionSeconds = record.first.load();
   plan.rawPath = toPoints(*solution);
   if (!grid::polylineFree(grid, plan.rawPath)) {
     // Every edge went through GridMotionValidator; only reachable if the grid changed.
@@ -294,32 +358,8 @@ SamplingPlan planWithOmpl(const CostGrid& grid, const Point& start, const Point&
   plan.path = plan.rawPath;
   plan.length = plan.rawLength;
   plan.cost = plan.rawCost;
-
-  if (params.simplify && plan.rawPath.size() > 2) {
-    const auto tSimp = Clock::now();
-    og::PathGeometric simplified(*solution);
-    og::PathSimplifier simplifier(si, ob::GoalPtr(), objective);
-    simplifier.simplifyMax(simplified);
-    std::vector<Point> pts = toPoints(simplified);
-    plan.simplifySeconds = seconds(tSimp, Clock::now());
-    const double len = grid::polylineLength(pts);
-    const double cost = polylineCost(grid, pts);
-    const double tol = 1e-9;
-    if (!sameEnds(pts, start, goal)) {
-      plan.simplificationNote = "the simplified path moved an end point";
-    } else if (!grid::polylineFree(grid, pts)) {
-      plan.simplificationNote = "the simplified path failed the collision re-check";
-    } else if (plan.objectiveUsed == Objective::Cost && cost > plan.rawCost * (1 + tol)) {
-      plan.simplificationNote = "the simplified path costs more than the planner's";
-    } else if (plan.objectiveUsed == Objective::Length && len > plan.rawLength * (1 + tol)) {
-      plan.simplificationNote = "the simplified path is longer than the planner's";
-    } else {
-      plan.path = std::move(pts);
-      plan.length = len;
-      plan.cost = cost;
-      plan.simplified = true;
-    }
-  }
+  if (params.simplify && plan.rawPath.size() > 2)
+    simplifyPath(pr, *solution, grid, start, goal, plan);
   plan.status = PlanStatus::Found;
   return plan;
 }

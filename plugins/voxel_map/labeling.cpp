@@ -298,28 +298,41 @@ void ObservationLabels::walkRays(const std::vector<MeasuredRay>& rays,
   }
 }
 
+namespace {
+
+/// Clears the blocks' flags, then calls f(i0, flag) for every run of 8 voxels along x of the
+/// box (i0: the index of its first voxel), with the flag of the 8^3 block holding it.
+template <class F>
+void forEachRunOfEight(const std::array<std::int32_t, 3>& n, std::vector<std::uint8_t>& flags,
+                       F&& f) {
+  constexpr int kBlock = ObservationLabels::kBlock;
+  const int bx = n[0] / kBlock, by = n[1] / kBlock, bz = n[2] / kBlock;
+  flags.assign(static_cast<std::size_t>(bx) * by * bz, 0);
+  for (int z = 0; z < n[2]; ++z)
+    for (int y = 0; y < n[1]; ++y) {
+      const std::size_t row = (static_cast<std::size_t>(z) * n[1] + y) * n[0];
+      std::uint8_t* flag =
+          flags.data() + (static_cast<std::size_t>(z / kBlock) * by + y / kBlock) * bx;
+      for (int b = 0; b < bx; ++b) f(row + static_cast<std::size_t>(b) * kBlock, flag[b]);
+    }
+}
+
+}  // namespace
+
 void ObservationLabels::countMarkedLabels() {
   // the labels are final: note the blocks holding labels and count them
-  const int bx = n_[0] / kBlock, by = n_[1] / kBlock, bz = n_[2] / kBlock;
-  dirty_.assign(static_cast<std::size_t>(bx) * by * bz, 0);
   constexpr std::uint64_t ones = 0x0101010101010101ull;
   std::size_t nFree = 0, nOcc = 0;
   const std::uint8_t* const in = labels_.data();
-  for (int z = 0; z < n_[2]; ++z)
-    for (int y = 0; y < n_[1]; ++y) {
-      const std::size_t row = (static_cast<std::size_t>(z) * n_[1] + y) * n_[0];
-      std::uint8_t* dirty =
-          dirty_.data() + (static_cast<std::size_t>(z / kBlock) * by + y / kBlock) * bx;
-      for (int b = 0; b < bx; ++b) {
-        std::uint64_t w;
-        std::memcpy(&w, in + row + static_cast<std::size_t>(b) * kBlock, 8);
-        if (w == 0) continue;
-        dirty[b] = 1;
-        // bytes are 0, kFree = 1 or kOccupied = 2: the byte sums by one multiply each
-        nFree += static_cast<std::size_t>(((w & ones) * ones) >> 56);
-        nOcc += static_cast<std::size_t>((((w >> 1) & ones) * ones) >> 56);
-      }
-    }
+  forEachRunOfEight(n_, dirty_, [&](std::size_t i0, std::uint8_t& dirty) {
+    std::uint64_t w;
+    std::memcpy(&w, in + i0, 8);
+    if (w == 0) return;
+    dirty = 1;
+    // bytes are 0, kFree = 1 or kOccupied = 2: the byte sums by one multiply each
+    nFree += static_cast<std::size_t>(((w & ones) * ones) >> 56);
+    nOcc += static_cast<std::size_t>((((w >> 1) & ones) * ones) >> 56);
+  });
   counts_.freeVoxels = nFree;
   counts_.occupiedVoxels = nOcc;
 }
@@ -327,8 +340,6 @@ void ObservationLabels::countMarkedLabels() {
 void ObservationLabels::labelsFromCounts(double f) {
   // labels from the counts (the occupied_fraction rule) by a table of every count pair, 8 voxels
   // at a time, noting the blocks holding labels
-  const int bx = n_[0] / kBlock, by = n_[1] / kBlock, bz = n_[2] / kBlock;
-  dirty_.assign(static_cast<std::size_t>(bx) * by * bz, 0);
   if (f != ruleFraction_) {
     rule_.resize(1u << 16);
     for (unsigned occ = 0; occ < 256; ++occ)
@@ -343,28 +354,21 @@ void ObservationLabels::labelsFromCounts(double f) {
   const std::uint8_t *const rule = rule_.data(), *const occ = occ_.data(),
                             *const fre = free_.data();
   std::uint8_t* const out = labels_.data();
-  for (int z = 0; z < n_[2]; ++z)
-    for (int y = 0; y < n_[1]; ++y) {
-      const std::size_t row = (static_cast<std::size_t>(z) * n_[1] + y) * n_[0];
-      std::uint8_t* dirty =
-          dirty_.data() + (static_cast<std::size_t>(z / kBlock) * by + y / kBlock) * bx;
-      for (int b = 0; b < bx; ++b) {
-        const std::size_t i0 = row + static_cast<std::size_t>(b) * kBlock;
-        std::uint64_t a, c;
-        std::memcpy(&a, occ_.data() + i0, 8);
-        std::memcpy(&c, free_.data() + i0, 8);
-        if ((a | c) == 0) {
-          std::memset(labels_.data() + i0, kNoLabel, 8);
-          continue;
-        }
-        dirty[b] = 1;
-        for (std::size_t i = i0; i < i0 + kBlock; ++i) {
-          const std::uint8_t l = rule[static_cast<unsigned>(occ[i]) << 8 | fre[i]];
-          out[i] = l;
-          ++histogram[l];
-        }
-      }
+  forEachRunOfEight(n_, dirty_, [&](std::size_t i0, std::uint8_t& dirty) {
+    std::uint64_t a, c;
+    std::memcpy(&a, occ + i0, 8);
+    std::memcpy(&c, fre + i0, 8);
+    if ((a | c) == 0) {
+      std::memset(out + i0, kNoLabel, 8);
+      return;
     }
+    dirty = 1;
+    for (std::size_t i = i0; i < i0 + kBlock; ++i) {
+      const std::uint8_t l = rule[static_cast<unsigned>(occ[i]) << 8 | fre[i]];
+      out[i] = l;
+      ++histogram[l];
+    }
+  });
   counts_.freeVoxels = histogram[kFree];
   counts_.occupiedVoxels = histogram[kOccupied];
 }
