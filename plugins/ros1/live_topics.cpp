@@ -137,7 +137,7 @@ bool LiveTopics::next(rosmsg::RawMessage& message) {
       // What is queued now is handed over; nothing more is taken, so the end is bounded.
       std::lock_guard<std::mutex> lock(inbox_->mutex);
       inbox_->closed = true;
-      endReason_ = s == SIGINT ? "SIGINT" : "SIGTERM";
+      endReason_ = endReason();
     }
     {
       std::unique_lock<std::mutex> lock(inbox_->mutex);
@@ -185,6 +185,12 @@ bool LiveTopics::next(rosmsg::RawMessage& message) {
     inbox_->arrived.wait_for(lock, std::chrono::duration<double>(options_.pollPeriod),
                              [&] { return !inbox_->queue.empty(); });
   }
+}
+
+std::string LiveTopics::endReason() const {
+  if (!endReason_.empty() || !signals_) return endReason_;
+  const int s = StopSignals::received();
+  return s == 0 ? std::string() : s == SIGINT ? "SIGINT" : "SIGTERM";
 }
 
 std::vector<TopicFigures> LiveTopics::figures() const {

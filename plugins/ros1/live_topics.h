@@ -75,8 +75,9 @@ class LiveTopics : public rosmsg::MessageSource {
 
   std::vector<TopicFigures> figures() const;
   std::size_t highWater() const;  ///< most messages waiting at once
-  /// Why next() returned false ("SIGINT", "idle for 5 s"), empty while running.
-  const std::string& endReason() const { return endReason_; }
+  /// Why the stream ended ("SIGINT", "no message for 5 s (idle_timeout)"), empty while running.
+  /// A signal counts even when the host stopped at a frame boundary before next() saw it.
+  std::string endReason() const;
 
  private:
   struct Item {
