@@ -57,7 +57,11 @@ bool RecordingReader::emitReady(bool flushAll) {
   while (!triggers_.empty() && !done_) {
     double mid = std::numeric_limits<double>::infinity();
     if (triggers_.size() >= 2) mid = 0.5 * (triggers_[0].t + triggers_[1].t);
-    const bool byNext = triggers_.size() >= 2 && watermark_ >= mid + options_.reorderWindow;
+    bool byNext = triggers_.size() >= 2 && watermark_ >= mid + options_.reorderWindow;
+    if (byNext && options_.settledFrames && signalsBehind(triggers_.front())) {
+      byNext = watermark_ >= triggers_.front().t + options_.signalWait;
+      if (byNext) ++stats_.framesBeforeTheirSignals;
+    }
     const bool early = !flushAll && !byNext && settledAlone(triggers_.front());
     if (!flushAll && !byNext && !early) break;
     if (early) {
@@ -122,6 +126,29 @@ bool RecordingReader::settledAlone(const Pending& trigger) {
     if (!track || track->poses.empty() || track->poses.lastTime() < t) return false;
   }
   return !groundTruth || (!groundTruth_.empty() && groundTruth_.lastTime() >= t);
+}
+
+bool RecordingReader::signalsBehind(const Pending& trigger) {
+  // A topic that is there (an Odometry topic, the ground truth) holds the frame from the start;
+  // a transform only once tf connects its frames: a sensor frame absent from tf is common.
+  const double t = trigger.t;
+  const std::string base = TfBuffer::normalise(options_.baseFrame);
+  const std::string sensor = TfBuffer::normalise(trigger.frameId);
+  if (!sensor.empty() && sensor != base && tf_.connected(base, sensor) &&
+      !tf_.settled(base, sensor, t))
+    return true;
+  if (!odometryChosen_) chooseOdometry();
+  if (odometryFromTf_ && tf_.connected(options_.odomFrame, base) &&
+      !tf_.settled(options_.odomFrame, base, t))
+    return true;
+  if (!odometryTopic_.empty()) {
+    const OdometryTrack* track = chosenOdometry();
+    if (!track || track->poses.empty() || track->poses.lastTime() < t) return true;
+  }
+  const bool groundTruth = std::any_of(routes_.begin(), routes_.end(), [](const Route& r) {
+    return r.error.empty() && r.role == TopicRole::GroundTruth;
+  });
+  return groundTruth && (groundTruth_.empty() || groundTruth_.lastTime() < t);
 }
 
 void RecordingReader::placeSensor(Pending& p) {

@@ -196,7 +196,10 @@ Report recordingReport(const RecordingReader& reader) {
   n("cloud_shared_cells", s.cloudSharedCells);
   n("cloud_beyond_range", s.cloudBeyondRange);
   for (const auto& t : s.topics) n("topics." + t.topic + ".messages", t.messages);
-  if (reader.options().settledFrames) n("frames_settled_early", s.framesSettledEarly);
+  if (reader.options().settledFrames) {
+    n("frames_settled_early", s.framesSettledEarly);
+    n("frames_before_their_signals", s.framesBeforeTheirSignals);
+  }
   r.texts["file"] = reader.source().name();
   r.texts["frame_topic"] = s.frameTopic.empty() ? "none" : s.frameTopic;
   r.texts["odometry"] = s.odometrySource;

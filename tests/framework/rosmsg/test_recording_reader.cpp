@@ -322,6 +322,35 @@ std::unique_ptr<MemoryRecording> oneLaser(std::vector<std::size_t>& scanAt) {
   return rec;
 }
 
+/// oneLaser's robot as a loaded machine may receive it live: the odometry topic's messages come
+/// `lag` s of stamps behind the others (its connection lags), and stop at `odometryEnd` s.
+std::unique_ptr<MemoryRecording> oneLaserLaggingOdometry(double lag, double odometryEnd = 1e9) {
+  auto rec = std::make_unique<MemoryRecording>(true);
+  const auto tfs = rec->connection("/tf_static", MessageType::TFMessage);
+  const auto laser = rec->connection("/scan", MessageType::LaserScan);
+  const auto odom = rec->connection("/odom", MessageType::Odometry);
+  const auto truth = rec->connection("/ground_truth", MessageType::Odometry);
+  rec->add(tfs, 10.0, transform(0, "base_link", "laser", {0.2, 0, 0.1, 0, 0, 0}));
+  const auto pose = [](int k) {
+    return mrpt::poses::CPose3D(0.1 * k, 0.01 * k, 0, 0.002 * k, 0, 0);
+  };
+  const int lagSteps = static_cast<int>(std::lround(lag / 0.05));
+  for (int k = 0; k <= 200 + lagSteps; ++k) {
+    const double t = 10.0 + 0.05 * k;
+    if (k <= 200) {
+      if (k % 10 == 0) rec->add(laser, t, scan(t, "laser"));
+      if (k % 2 == 0)
+        rec->add(truth, t, toOdometry(pose(k), toMrptTime(at(t)), "map", "base_link"));
+    }
+    const int late = k - lagSteps;
+    const double stamp = 10.0 + 0.05 * late;
+    if (late >= 0 && late <= 200 && stamp < odometryEnd)
+      rec->add(odom, t, toOdometry(pose(late), toMrptTime(at(stamp)), "odom", "base_link"));
+  }
+  rec->seal();
+  return rec;
+}
+
 }  // namespace
 
 TEST(RecordingReader, SettledFramesComeAtOnceAndAreTheBatchFrames) {
@@ -366,4 +395,44 @@ TEST(RecordingReader, SettledFramesWaitForTheNextFrameWhenOtherSensorsMayJoin) {
   EXPECT_EQ(frames.size(), 20u);
   EXPECT_EQ(reader.stats().framesSettledEarly, 0u);
   EXPECT_EQ(reader.stats().late, 0u);
+}
+
+TEST(RecordingReader, SettledFramesWaitForALaggingSignalAndAreTheBatchFrames) {
+  std::vector<std::size_t> ignored;
+  RecordingReader batch(oneLaser(ignored), {});
+  const auto expected = readAll(batch);
+  // The batch rule alone builds each frame 0.75 s of stamps past it: 1.5 s of odometry lag would
+  // leave every frame without its odometry.
+  RecordingReader plain(oneLaserLaggingOdometry(1.5), {});
+  const auto unsettled = readAll(plain);
+  ASSERT_EQ(unsettled.size(), expected.size());
+  EXPECT_FALSE(unsettled[5].odometryAbsolute);
+  RecordingOptions live;
+  live.settledFrames = true;
+  RecordingReader reader(oneLaserLaggingOdometry(1.5), live);
+  const auto frames = readAll(reader);
+  ASSERT_EQ(frames.size(), expected.size());
+  EXPECT_EQ(reader.stats().framesBeforeTheirSignals, 0u);
+  EXPECT_EQ(reader.stats().extrapolated, batch.stats().extrapolated);
+  for (std::size_t i = 0; i < frames.size(); ++i) {
+    EXPECT_EQ(frames[i].timestamp, expected[i].timestamp);
+    ASSERT_TRUE(frames[i].odometryAbsolute) << i;
+    EXPECT_EQ(frames[i].odometryAbsolute->asTPose(), expected[i].odometryAbsolute->asTPose()) << i;
+    ASSERT_TRUE(frames[i].groundTruth) << i;
+  }
+}
+
+TEST(RecordingReader, SettledFramesDoNotWaitLongerThanTheSignalWaitForAStoppedSignal) {
+  RecordingOptions live;
+  live.settledFrames = true;
+  live.signalWait = 2.0;
+  // The odometry stops at 13 s of stamps; the scans (every 0.5 s) and the truth go on to 20 s.
+  RecordingReader reader(oneLaserLaggingOdometry(0, 13.0), live);
+  const auto frames = readAll(reader);
+  ASSERT_EQ(frames.size(), 21u);
+  EXPECT_TRUE(frames[6].odometryAbsolute);    // 13 s: held from 12.95 s (maxExtrapolation)
+  EXPECT_FALSE(frames[10].odometryAbsolute);  // 15 s: nothing near enough
+  // The frames of 13 .. 18 s wait 2 s of stamps for the odometry, then come without it; those
+  // of 18.5 .. 20 s come at the recording's end. Had they waited for the odometry, all 15 would.
+  EXPECT_EQ(reader.stats().framesBeforeTheirSignals, 11u);
 }

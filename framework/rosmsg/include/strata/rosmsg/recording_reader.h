@@ -32,7 +32,10 @@
 /// soon as nothing still to come can change it: no sensor topic but the frame topic is in use,
 /// and every sampled signal the frame reads (its sensor's mount, the odometry, the ground truth)
 /// has data at or after its stamp. Messages of each topic arriving in stamp order, such frames
-/// are those the batch rule assembles. The odometry is then chosen at the first frame message
+/// are those the batch rule assembles. With `settledFrames` the batch rule also waits for those
+/// signals (live topics are separate connections: one may lag another on a loaded machine; a
+/// transform once tf connects its frames), up to a stamp `signalWait` past the frame's; a frame
+/// built then without them is counted. The odometry is then chosen at the first frame message
 /// among the connections known by then (a live source lists its topics before their messages;
 /// a container that reveals connections as it goes should not use settledFrames).
 ///
@@ -91,6 +94,9 @@ struct RecordingOptions {
   double maxExtrapolation = 0.2;  ///< s
   /// Complete a frame as soon as later messages cannot change it (see the file comment).
   bool settledFrames = false;
+  /// With settledFrames: how far past a frame's stamp the stamps seen may go while the frame
+  /// waits for its sampled signals (a stream that stopped does not hold the frames forever).
+  double signalWait = 5.0;  ///< s
   CloudOptions cloud;
   FrameRange frames;  ///< frames produced, as indices in recording order
   /// Sensor messages waiting for a frame message before the reader gives up (a wrong frame
@@ -118,7 +124,10 @@ struct RecordingStats {
   std::size_t trailingBytes = 0;         ///< messages with bytes after their last field
   std::size_t framesWithOdometry = 0, framesWithGroundTruth = 0;
   std::size_t framesSettledEarly = 0;  ///< complete before the next frame message (settledFrames)
-  std::size_t extrapolated = 0;        ///< samples held beyond their data (within maxExtrapolation)
+  /// Built (settledFrames) when the stamps seen went `signalWait` past the frame's, before every
+  /// sampled signal it reads reached its stamp.
+  std::size_t framesBeforeTheirSignals = 0;
+  std::size_t extrapolated = 0;  ///< samples held beyond their data (within maxExtrapolation)
   std::map<std::string, std::size_t> missingTransforms;  ///< sensor frame -> observations
   std::size_t cloudInvalidPoints = 0, cloudSharedCells = 0, cloudBeyondRange = 0;
   std::map<std::string, std::vector<double>> ringElevations;  ///< topic -> first scan's (rad)
@@ -184,6 +193,8 @@ class RecordingReader {
   bool readMore();
   bool emitReady(bool flushAll);
   bool settledAlone(const Pending& trigger);
+  /// A sampled signal the frame reads has no data at the frame's stamp yet (settledFrames).
+  bool signalsBehind(const Pending& trigger);
   void buildFrame(const Pending& trigger, std::vector<Pending>&& joined, Frame& frame);
   void placeSensor(Pending& p);
   [[noreturn]] void fail(const RawMessage& m, const std::string& what) const;
