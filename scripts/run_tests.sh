@@ -45,9 +45,11 @@ if [ $sanitize = 1 ]; then
     "-DSTRATA_FUZZ_SECONDS=$fuzz_seconds" >/dev/null
   cmake --build "$asan_dir" -j "$STRATA_JOBS" --target "${targets[@]}"
   step_done "the sanitizer build"
+  # The simulated recordings are the Release step's (datasets/worlds/generated): their
+  # generation is a system test, not run again under the sanitizers (-FS).
   ASAN_OPTIONS=detect_leaks=1:abort_on_error=0 UBSAN_OPTIONS=print_stacktrace=1 \
-    ctest --test-dir "$asan_dir" -LE 'system|fuzz' -j "$STRATA_JOBS" --output-on-failure \
-    --timeout 900
+    ctest --test-dir "$asan_dir" -LE 'system|fuzz' -FS generated_rawlogs -j "$STRATA_JOBS" \
+    --output-on-failure --timeout 900
   step_done "the sanitizer tests"
   fuzz_dir=$asan_dir
 elif [ $fuzz = 1 ]; then
