@@ -4,6 +4,7 @@
 #include <strata/grid/plan_params.h>
 #include <strata/grid/render.h>
 #include <strata/outputs.h>
+#include <strata/param_binding.h>
 #include <strata/registry.h>
 
 #include <mrpt/maps/COccupancyGridMap2D.h>
@@ -12,33 +13,54 @@
 
 namespace strata::grid_astar {
 
+namespace {
+
+using strata::ParamBinding;
+
+// The search, the spline and the picture; the grid keys are grid::plan_params'.
+const ParamBinding<AStarSettings>& astarBinding() {
+  using S = AStarSettings;
+  using M = SmoothingParams;
+  static const auto b =
+      ParamBinding<S>()
+          .real("time_budget", &S::timeBudget)
+          .unitIs("s")
+          .range(1e-4, 3600)
+          .describe("A* time budget")
+          .group(&S::smoothing,
+                 ParamBinding<M>()
+                     .choice("smoothing", &M::enabled, {{"catmull_rom", true}, {"none", false}})
+                     .describe("Centripetal Catmull-Rom spline through the cell centres, or the "
+                               "raw cell path")
+                     .real("spline_spacing", &M::spacing)
+                     .unitIs("m")
+                     .range(1e-3, 1e3)
+                     .describe("Path length between consecutive spline base points (downsampled "
+                               "cell centres)")
+                     .real("sample_step", &M::sampleStep)
+                     .unitIs("m")
+                     .range(1e-4, 100)
+                     .describe("Largest distance between samples of the output spline (at most "
+                               "half a cell)"))
+          .integer("png_cell_pixels", &S::cellPixels)
+          .range(1, 16)
+          .describe("Pixels per grid cell in plan.png");
+  return b;
+}
+
+}  // namespace
+
 ParamSchema GridAStarPlanner::schema() {
   ParamSchema s;
   grid::declareGridRequestParams(s);
   grid::declareCostGridParams(s);
-  s.real("time_budget", 1.0).unitIs("s").range(1e-4, 3600).describe("A* time budget");
-  s.choice("smoothing", "catmull_rom", {"catmull_rom", "none"})
-      .describe("Centripetal Catmull-Rom spline through the cell centres, or the raw cell path");
-  s.real("spline_spacing", 0.5)
-      .unitIs("m")
-      .range(1e-3, 1e3)
-      .describe("Path length between consecutive spline base points (downsampled cell centres)");
-  s.real("sample_step", 0.05)
-      .unitIs("m")
-      .range(1e-4, 100)
-      .describe("Largest distance between samples of the output spline (at most half a cell)");
-  s.integer("png_cell_pixels", 2).range(1, 16).describe("Pixels per grid cell in plan.png");
+  astarBinding().declare(s);
   return s;
 }
 
 void GridAStarPlanner::configure(const Params& params) {
-  const grid::GridPlanSettings g = grid::readGridPlanParams(params, context().configFile);
-  settings_ = g;
-  timeBudget_ = params.getReal("time_budget");
-  smoothing_.enabled = params.getString("smoothing") == "catmull_rom";
-  smoothing_.spacing = params.getReal("spline_spacing");
-  smoothing_.sampleStep = params.getReal("sample_step");
-  cellPixels_ = static_cast<int>(params.getInt("png_cell_pixels"));
+  settings_ = grid::readGridPlanParams(params, context().configFile);
+  options_ = astarBinding().read(params);
 }
 
 std::vector<ProductDecl> GridAStarPlanner::needs() const {
@@ -46,7 +68,7 @@ std::vector<ProductDecl> GridAStarPlanner::needs() const {
 }
 
 PlanRequest GridAStarPlanner::configuredRequest() const {
-  return grid::configuredPlanRequest(settings_, timeBudget_);
+  return grid::configuredPlanRequest(settings_, options_.timeBudget);
 }
 
 std::vector<ProductDecl> GridAStarPlanner::provides() const {
@@ -61,7 +83,7 @@ PlanResult GridAStarPlanner::plan(const PlanRequest& request) {
   // that a tiny budget still reports Timeout from the search rather than nothing).
   const double left = std::max(1e-4, request.timeBudget - costGridSeconds_);
   last_ = planOnGrid(*grid_, Point(request.start.x, request.start.y),
-                     Point(request.goal.x, request.goal.y), left, smoothing_, &workspace_);
+                     Point(request.goal.x, request.goal.y), left, options_.smoothing, &workspace_);
   lastRequest_ = request;
   totalSeconds_ = std::chrono::duration<double>(Clock::now() - t0).count();
 
@@ -88,9 +110,9 @@ void GridAStarPlanner::save() {
   } else {
     caption += "   " + last_->message;
   }
-  const auto img =
-      grid::renderPlan(*grid_, &lastResult_, Point(lastRequest_.start.x, lastRequest_.start.y),
-                       Point(lastRequest_.goal.x, lastRequest_.goal.y), cellPixels_, caption);
+  const auto img = grid::renderPlan(
+      *grid_, &lastResult_, Point(lastRequest_.start.x, lastRequest_.start.y),
+      Point(lastRequest_.goal.x, lastRequest_.goal.y), options_.cellPixels, caption);
   const std::string png = joinPath(dir, "plan.png");
   writeAtomically(png, [&](const std::string& tmp) {
     if (!img.saveToFile(tmp)) throw OutputError(png, "cannot write the PNG image");

@@ -15,6 +15,13 @@
 
 namespace strata::grid_astar {
 
+/// The planner's own settings (beside grid::GridPlanSettings); the initializers are the defaults.
+struct AStarSettings {
+  double timeBudget = 1;  ///< s, for the cost grid and the search
+  SmoothingParams smoothing;
+  int cellPixels = 2;  ///< plan.png pixels per grid cell
+};
+
 /// Plans on a grid product: obstacle / drivable / unknown cells, safe and avoid zones,
 /// 8-connected A*, centripetal Catmull-Rom spline re-checked against lethal cells. The map is a
 /// mapper's published CostGrid (`<instance>.costgrid`, its robot and zones) or a
@@ -43,9 +50,7 @@ class GridAStarPlanner : public Planner {
 
  private:
   grid::GridPlanSettings settings_;
-  SmoothingParams smoothing_;
-  double timeBudget_ = 1;
-  int cellPixels_ = 1;
+  AStarSettings options_;
 
   SearchWorkspace workspace_;
   grid::PlanningGrid grid_;

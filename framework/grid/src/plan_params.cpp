@@ -8,73 +8,86 @@
 
 namespace strata::grid {
 
-void declareGridRequestParams(ParamSchema& s) {
-  s.required("map", ParamType::String)
-      .describe(
-          "Grid product to plan on: an occupancy grid (COccupancyGridMap2D, e.g. grid.grid), "
-          "classified and inflated with this planner's cost keys, or a mapper's cost grid "
-          "(<instance>.costgrid, e.g. colored.costgrid), planned on as published (its cost keys "
-          "are then the mapper's, and these stay at their defaults)");
-  s.required("start", ParamType::Pose2D)
-      .unitIs("m, m, deg")
-      .describe("Start pose in the map frame (heading unused)");
-  s.required("goal", ParamType::Pose2D)
-      .unitIs("m, m, deg")
-      .describe("Goal pose in the map frame (heading unused)");
+const ParamBinding<GridPlanSettings>& gridRequestBinding() {
+  using G = GridPlanSettings;
+  static const auto b =
+      ParamBinding<G>()
+          .string("map", &G::map)
+          .required()
+          .describe(
+              "Grid product to plan on: an occupancy grid (COccupancyGridMap2D, e.g. grid.grid), "
+              "classified and inflated with this planner's cost keys, or a mapper's cost grid "
+              "(<instance>.costgrid, e.g. colored.costgrid), planned on as published (its cost "
+              "keys are then the mapper's, and these stay at their defaults)")
+          .pose2d("start", &G::start)
+          .required()
+          .unitIs("m, m, deg")
+          .describe("Start pose in the map frame (heading unused)")
+          .pose2d("goal", &G::goal)
+          .required()
+          .unitIs("m, m, deg")
+          .describe("Goal pose in the map frame (heading unused)");
+  return b;
 }
 
 // [urban] Sec. III.B / IV.B: obstacle, drivable and unknown cells, safe and avoid zones.
-void declareZoneParams(ParamSchema& s) {
-  const CostParams c;
-  s.real("robot_radius", c.robotRadius)
-      .unitIs("m")
-      .range(0, 100)
-      .describe("Safe zone: cells whose centre is this close to an obstacle cell are lethal");
-  s.real("avoid_zone", c.avoidWidth)
-      .unitIs("m")
-      .range(0, 100)
-      .describe("Width of the avoid band beyond the safe zone (traversable at extra cost)");
-  s.real("avoid_cost", c.avoidCost)
-      .min(0)
-      .describe("Extra cost per metre in the avoid band: its cells cost 1 + avoid_cost");
-  s.choice("unknown", "avoid", {"lethal", "avoid", "free"})
-      .describe("Unknown cells: lethal (and inflated), avoid (extra cost) or free");
-  s.real("unknown_cost", c.unknownCost)
-      .min(0)
-      .describe("With unknown = avoid: extra cost per metre on unknown cells");
+const ParamBinding<CostParams>& zoneBinding() {
+  using C = CostParams;
+  static const auto b =
+      ParamBinding<C>()
+          .real("robot_radius", &C::robotRadius)
+          .unitIs("m")
+          .range(0, 100)
+          .describe("Safe zone: cells whose centre is this close to an obstacle cell are lethal")
+          .real("avoid_zone", &C::avoidWidth)
+          .unitIs("m")
+          .range(0, 100)
+          .describe("Width of the avoid band beyond the safe zone (traversable at extra cost)")
+          .real("avoid_cost", &C::avoidCost)
+          .min(0)
+          .describe("Extra cost per metre in the avoid band: its cells cost 1 + avoid_cost")
+          .choice("unknown", &C::unknown,
+                  {{"lethal", UnknownPolicy::Lethal},
+                   {"avoid", UnknownPolicy::Avoid},
+                   {"free", UnknownPolicy::Free}})
+          .describe("Unknown cells: lethal (and inflated), avoid (extra cost) or free")
+          .real("unknown_cost", &C::unknownCost)
+          .min(0)
+          .describe("With unknown = avoid: extra cost per metre on unknown cells");
+  return b;
 }
 
-void declareCellClassParams(ParamSchema& s) {
-  const CostParams c;
-  s.real("occupied_threshold", c.occupiedThreshold)
-      .range(0, 1)
-      .describe("Cells with p(occupied) above this are obstacles");
-  s.real("free_threshold", c.freeThreshold)
-      .range(0, 1)
-      .describe("Cells with p(occupied) below this are drivable; in between: unknown");
+const ParamBinding<CostParams>& cellClassBinding() {
+  using C = CostParams;
+  static const auto b = ParamBinding<C>()
+                            .real("occupied_threshold", &C::occupiedThreshold)
+                            .range(0, 1)
+                            .describe("Cells with p(occupied) above this are obstacles")
+                            .real("free_threshold", &C::freeThreshold)
+                            .range(0, 1)
+                            .describe(
+                                "Cells with p(occupied) below this are drivable; in between: "
+                                "unknown");
+  return b;
 }
 
-void declareCostGridParams(ParamSchema& s) {
-  declareZoneParams(s);
-  declareCellClassParams(s);
+const ParamBinding<CostParams>& costGridBinding() {
+  static const auto b = ParamBinding<CostParams>().append(zoneBinding()).append(cellClassBinding());
+  return b;
 }
 
-void readZoneParams(const Params& params, CostParams& c) {
-  c.robotRadius = params.getReal("robot_radius");
-  c.avoidWidth = params.getReal("avoid_zone");
-  c.avoidCost = params.getReal("avoid_cost");
-  const std::string unknown = params.getString("unknown");
-  c.unknown = unknown == "lethal" ? UnknownPolicy::Lethal
-              : unknown == "free" ? UnknownPolicy::Free
-                                  : UnknownPolicy::Avoid;
-  c.unknownCost = params.getReal("unknown_cost");
-}
+void declareGridRequestParams(ParamSchema& s) { gridRequestBinding().declare(s); }
+void declareZoneParams(ParamSchema& s) { zoneBinding().declare(s); }
+void declareCellClassParams(ParamSchema& s) { cellClassBinding().declare(s); }
+void declareCostGridParams(ParamSchema& s) { costGridBinding().declare(s); }
+
+void readZoneParams(const Params& params, CostParams& c) { zoneBinding().readInto(params, c); }
 
 namespace {
 
-void readCellClassParams(const Params& params, const std::string& configFile, CostParams& c) {
-  c.occupiedThreshold = params.getReal("occupied_threshold");
-  c.freeThreshold = params.getReal("free_threshold");
+// The schema's ranges are inclusive; a threshold of 0 or 1 would classify no cell or every cell.
+void checkCellClassParams(const Params& params, const std::string& configFile,
+                          const CostParams& c) {
   if (!(c.occupiedThreshold > 0 && c.occupiedThreshold < 1))
     throw ConfigError(configFile, params.instance(), "occupied_threshold",
                       "must be strictly between 0 and 1");
@@ -109,19 +122,16 @@ void refuseCostParams(const Params& params, const std::string& configFile) {
 }  // namespace
 
 GridPlanSettings readGridPlanParams(const Params& params, const std::string& configFile) {
-  GridPlanSettings g;
-  g.map = params.getString("map");
+  GridPlanSettings g = gridRequestBinding().read(params);
   if (g.map.empty())
     throw ConfigError(configFile, params.instance(), "map",
                       "name the grid product to plan on, e.g. map = grid.grid");
   g.costGridMap = namesCostGrid(g.map);
-  g.start = params.getPose2D("start").asTPose();
-  g.goal = params.getPose2D("goal").asTPose();
   if (g.costGridMap) {
     refuseCostParams(params, configFile);
   } else {
-    readZoneParams(params, g.cost);
-    readCellClassParams(params, configFile, g.cost);
+    costGridBinding().readInto(params, g.cost);
+    checkCellClassParams(params, configFile, g.cost);
   }
   return g;
 }
@@ -133,8 +143,8 @@ std::vector<ProductDecl> gridProductNeeds(const GridPlanSettings& s) {
 
 PlanRequest configuredPlanRequest(const GridPlanSettings& s, double timeBudget) {
   PlanRequest r;
-  r.start = s.start;
-  r.goal = s.goal;
+  r.start = s.start.asTPose();
+  r.goal = s.goal.asTPose();
   r.timeBudget = timeBudget;
   return r;
 }

@@ -9,12 +9,13 @@
 #pragma once
 
 #include <strata/grid/cost_grid.h>
+#include <strata/param_binding.h>
 #include <strata/params.h>
 #include <strata/planner.h>
 #include <strata/plugin.h>
 #include <strata/products.h>
 
-#include <mrpt/math/TPose2D.h>
+#include <mrpt/poses/CPose2D.h>
 
 #include <memory>
 #include <optional>
@@ -23,27 +24,34 @@
 
 namespace strata::grid {
 
-/// Declares map, start, goal.
-void declareGridRequestParams(ParamSchema& schema);
-/// Declares the zones of the robot: robot_radius, avoid_zone, avoid_cost, unknown, unknown_cost
-/// (the mapper that publishes a CostGrid, and planners that inflate an occupancy grid).
-void declareZoneParams(ParamSchema& schema);
-/// Declares occupied_threshold, free_threshold: how an occupancy grid's cells are classified.
-void declareCellClassParams(ParamSchema& schema);
-/// Both groups, as a planner declares them: zones, then thresholds.
-void declareCostGridParams(ParamSchema& schema);
-
-/// The zone group read into `cost` (thresholds untouched).
-void readZoneParams(const Params& params, CostParams& cost);
-
 struct GridPlanSettings {
   std::string map;  ///< product name
   /// `map` names a published CostGrid (namesCostGrid()): it is planned on as published, and the
   /// planner's own cost parameters are unused (`cost` keeps its defaults).
   bool costGridMap = false;
-  mrpt::math::TPose2D start, goal;
+  mrpt::poses::CPose2D start, goal;  ///< map frame: metres, radians (heading unused)
   CostParams cost;
 };
+
+/// The request keys, bound to GridPlanSettings: map, start, goal (all required).
+const ParamBinding<GridPlanSettings>& gridRequestBinding();
+/// The zones of the robot, bound to CostParams (defaults: `CostParams{}`): robot_radius,
+/// avoid_zone, avoid_cost, unknown, unknown_cost (the mapper that publishes a CostGrid, and
+/// planners that inflate an occupancy grid).
+const ParamBinding<CostParams>& zoneBinding();
+/// How an occupancy grid's cells are classified: occupied_threshold, free_threshold.
+const ParamBinding<CostParams>& cellClassBinding();
+/// Both groups, as a planner declares them: zones, then thresholds.
+const ParamBinding<CostParams>& costGridBinding();
+
+/// The bindings' declare() for a planner's schema (in this order: request, cost grid).
+void declareGridRequestParams(ParamSchema& schema);
+void declareZoneParams(ParamSchema& schema);
+void declareCellClassParams(ParamSchema& schema);
+void declareCostGridParams(ParamSchema& schema);
+
+/// The zone group read into `cost` (thresholds untouched).
+void readZoneParams(const Params& params, CostParams& cost);
 
 /// Reads and checks the request and, unless `map` names a cost grid, the cost grid's parameters;
 /// throws ConfigError naming `configFile`, the section and key. With a cost grid as the map, a
