@@ -4,6 +4,7 @@
 #include <strata/grid/plan_params.h>
 #include <strata/grid/render.h>
 #include <strata/outputs.h>
+#include <strata/param_binding.h>
 #include <strata/registry.h>
 
 #include <mrpt/maps/COccupancyGridMap2D.h>
@@ -13,81 +14,107 @@
 
 namespace strata::ompl_planner {
 
+namespace {
+
+using strata::ParamBinding;
+using P = SamplingParams;
+using S = OmplSettings;
+
+// The planner and what it minimises (declared before the cost grid's keys).
+const ParamBinding<S>& plannerBinding() {
+  static const auto b = [] {
+    ParamBinding<P>::Choices<PlannerType> planners;
+    for (PlannerType t : {PlannerType::RrtStar, PlannerType::PrmStar, PlannerType::RrtConnect,
+                          PlannerType::BitStar, PlannerType::InformedRrtStar})
+      planners.emplace_back(plannerTypeName(t), t);
+    return ParamBinding<S>().group(
+        &S::sampling,
+        ParamBinding<P>()
+            .choice("planner", &P::planner, planners)
+            .describe("OMPL planner: RRT*, PRM*, RRT-Connect, BIT* or informed RRT*")
+            .choice("objective", &P::objective,
+                    {{"cost", Objective::Cost}, {"length", Objective::Length}})
+            .describe("Minimise the grid cost (length x avoid/unknown cost factors) or the length "
+                      "(BIT*: always the length, see README)"));
+  }();
+  return b;
+}
+
+// The search, its budget and the picture (after the cost grid's keys).
+const ParamBinding<S>& searchBinding() {
+  static const auto b =
+      ParamBinding<S>()
+          .real("time_budget", &S::timeBudget)
+          .unitIs("s")
+          .range(1e-4, 3600)
+          .describe("Time for the cost grid, the reachability check and the OMPL search")
+          .group(&S::sampling,
+                 ParamBinding<P>()
+                     .integer("max_iterations", &P::maxIterations)
+                     .range(0, 4e9)
+                     .describe("Stop the search after this many iterations (0: budget only); "
+                               "deterministic for a seed when it ends the search first (not "
+                               "PRM*: multithreaded)")
+                     .real("range", &P::range)
+                     .unitIs("m")
+                     .range(0, 1e6)
+                     .describe("Longest tree edge of RRT*, informed RRT*, RRT-Connect; 0: OMPL's "
+                               "default (0.2 x map diagonal)")
+                     .real("goal_bias", &P::goalBias)
+                     .range(0, 1)
+                     .describe("RRT*, informed RRT*: goal sampling probability")
+                     .real("rewire_factor", &P::rewireFactor)
+                     .range(1, 10)
+                     .describe("RRT*, informed RRT*, BIT*: factor on the minimal asymptotically "
+                               "optimal radius")
+                     .integer("samples_per_batch", &P::samplesPerBatch)
+                     .range(1, 1000000)
+                     .describe("BIT*: samples per batch")
+                     .choice("simplification", &P::simplify, {{"ompl", true}, {"none", false}})
+                     .describe("OMPL PathSimplifier::simplifyMax on the solution (kept only if "
+                               "re-checked free and not costlier), or the planner's path")
+                     .boolean("reachability_check", &P::reachabilityCheck)
+                     .describe("Flood-fill first: an unreachable goal is no_path at once (else "
+                               "timeout)"))
+          .integer("seed", &S::seed)
+          .range(0, 4294967295.0)
+          .describe("OMPL seed for every plan; 0: the run's seed ([pipeline] seed)")
+          .group(&S::sampling, ParamBinding<P>()
+                                   .choice("ompl_log", &P::log,
+                                           {{"none", OmplLog::None},
+                                            {"error", OmplLog::Error},
+                                            {"warn", OmplLog::Warn},
+                                            {"info", OmplLog::Info},
+                                            {"debug", OmplLog::Debug}})
+                                   .describe("OMPL's console messages during a plan"))
+          .integer("png_cell_pixels", &S::cellPixels)
+          .range(1, 16)
+          .describe("Pixels per grid cell in plan.png");
+  return b;
+}
+
+}  // namespace
+
 ParamSchema OmplPlanner::schema() {
   ParamSchema s;
   grid::declareGridRequestParams(s);
-  s.choice("planner", "rrt_star",
-           {"rrt_star", "prm_star", "rrt_connect", "bit_star", "informed_rrt_star"})
-      .describe("OMPL planner: RRT*, PRM*, RRT-Connect, BIT* or informed RRT*");
-  s.choice("objective", "cost", {"cost", "length"})
-      .describe(
-          "Minimise the grid cost (length x avoid/unknown cost factors) or the length "
-          "(BIT*: always the length, see README)");
+  plannerBinding().declare(s);
   // The cost grid: grid_astar's parameters, names and defaults ([urban] Sec. III.B / IV.B).
   grid::declareCostGridParams(s);
-  s.real("time_budget", 1.0)
-      .unitIs("s")
-      .range(1e-4, 3600)
-      .describe("Time for the cost grid, the reachability check and the OMPL search");
-  s.integer("max_iterations", 0)
-      .range(0, 4e9)
-      .describe(
-          "Stop the search after this many iterations (0: budget only); deterministic "
-          "for a seed when it ends the search first (not PRM*: multithreaded)");
-  s.real("range", 0)
-      .unitIs("m")
-      .range(0, 1e6)
-      .describe(
-          "Longest tree edge of RRT*, informed RRT*, RRT-Connect; 0: OMPL's default "
-          "(0.2 x map diagonal)");
-  s.real("goal_bias", 0.05).range(0, 1).describe("RRT*, informed RRT*: goal sampling probability");
-  s.real("rewire_factor", 1.1)
-      .range(1, 10)
-      .describe("RRT*, informed RRT*, BIT*: factor on the minimal asymptotically optimal radius");
-  s.integer("samples_per_batch", 100).range(1, 1000000).describe("BIT*: samples per batch");
-  s.choice("simplification", "ompl", {"ompl", "none"})
-      .describe(
-          "OMPL PathSimplifier::simplifyMax on the solution (kept only if re-checked free "
-          "and not costlier), or the planner's path");
-  s.boolean("reachability_check", true)
-      .describe("Flood-fill first: an unreachable goal is no_path at once (else timeout)");
-  s.integer("seed", 0)
-      .range(0, 4294967295.0)
-      .describe("OMPL seed for every plan; 0: the run's seed ([pipeline] seed)");
-  s.choice("ompl_log", "warn", {"none", "error", "warn", "info", "debug"})
-      .describe("OMPL's console messages during a plan");
-  s.integer("png_cell_pixels", 2).range(1, 16).describe("Pixels per grid cell in plan.png");
+  searchBinding().declare(s);
   return s;
 }
 
 void OmplPlanner::configure(const Params& params) {
-  const grid::GridPlanSettings g = grid::readGridPlanParams(params, context().configFile);
-  settings_ = g;
-  sampling_.planner = *parsePlannerType(params.getString("planner"));
-  sampling_.objective =
-      params.getString("objective") == "length" ? Objective::Length : Objective::Cost;
-  timeBudget_ = params.getReal("time_budget");
-  sampling_.maxIterations = static_cast<std::uint64_t>(params.getInt("max_iterations"));
-  sampling_.range = params.getReal("range");
-  sampling_.goalBias = params.getReal("goal_bias");
-  sampling_.rewireFactor = params.getReal("rewire_factor");
-  sampling_.samplesPerBatch = static_cast<unsigned>(params.getInt("samples_per_batch"));
-  sampling_.simplify = params.getString("simplification") == "ompl";
-  sampling_.reachabilityCheck = params.getBool("reachability_check");
-  seedParam_ = params.getInt("seed");
-  const std::string log = params.getString("ompl_log");
-  sampling_.log = log == "none"    ? OmplLog::None
-                  : log == "error" ? OmplLog::Error
-                  : log == "info"  ? OmplLog::Info
-                  : log == "debug" ? OmplLog::Debug
-                                   : OmplLog::Warn;
-  cellPixels_ = static_cast<int>(params.getInt("png_cell_pixels"));
+  settings_ = grid::readGridPlanParams(params, context().configFile);
+  options_ = plannerBinding().read(params);
+  searchBinding().readInto(params, options_);
 }
 
 std::vector<ProductDecl> OmplPlanner::needs() const { return grid::gridProductNeeds(settings_); }
 
 PlanRequest OmplPlanner::configuredRequest() const {
-  return grid::configuredPlanRequest(settings_, timeBudget_);
+  return grid::configuredPlanRequest(settings_, options_.timeBudget);
 }
 
 std::vector<ProductDecl> OmplPlanner::provides() const {
@@ -100,9 +127,8 @@ PlanResult OmplPlanner::plan(const PlanRequest& request) {
   costGridSeconds_ = grid_.update(*context().products, settings_, context().instance);
   // Every plan of this instance uses the same seed: the same request on the same map gives the
   // same path (when max_iterations ends the search) however many plans ran before.
-  const std::uint64_t seed64 =
-      seedParam_ > 0 ? static_cast<std::uint64_t>(seedParam_) : context().seed;
-  SamplingParams p = sampling_;
+  const std::uint64_t seed64 = options_.seed > 0 ? std::uint64_t{options_.seed} : context().seed;
+  SamplingParams p = options_.sampling;
   p.seed = static_cast<std::uint32_t>(seed64 ^ (seed64 >> 32));
   if (p.seed == 0) p.seed = 1;
   lastSeed_ = p.seed;
@@ -147,8 +173,8 @@ void OmplPlanner::save() {
   }
   const auto img =
       grid::renderPlan(*grid_, &lastResult_, Point(lastRequest_.start.x, lastRequest_.start.y),
-                       Point(lastRequest_.goal.x, lastRequest_.goal.y), cellPixels_, caption,
-                       grid::PlanLegend{"OMPL solution", "simplified path"});
+                       Point(lastRequest_.goal.x, lastRequest_.goal.y), options_.cellPixels,
+                       caption, grid::PlanLegend{"OMPL solution", "simplified path"});
   const std::string png = joinPath(dir, "plan.png");
   writeAtomically(png, [&](const std::string& tmp) {
     if (!img.saveToFile(tmp)) throw OutputError(png, "cannot write the PNG image");
@@ -158,7 +184,7 @@ void OmplPlanner::save() {
 Report OmplPlanner::report() const {
   Report r;
   r.texts["map"] = settings_.map;
-  r.texts["planner"] = plannerTypeName(sampling_.planner);
+  r.texts["planner"] = plannerTypeName(options_.sampling.planner);
   if (!last_) {
     r.texts["status"] = "not_planned";
     return r;

@@ -9,11 +9,20 @@
 #include <strata/params.h>
 #include <strata/planner.h>
 
+#include <cstdint>
 #include <optional>
 #include <string>
 #include <vector>
 
 namespace strata::ompl_planner {
+
+/// The planner's own settings (beside grid::GridPlanSettings); the initializers are the defaults.
+struct OmplSettings {
+  SamplingParams sampling;  ///< its seed is set per plan from `seed`
+  double timeBudget = 1;    ///< s, for the cost grid, the reachability check and the search
+  std::uint32_t seed = 0;   ///< 0: the run's seed
+  int cellPixels = 2;       ///< plan.png pixels per grid cell
+};
 
 /// Plans on a grid product with grid_astar's classification, safe and avoid zones and validity
 /// rule, through OMPL 1.5 (RRT*, PRM*, RRT-Connect, BIT*, informed RRT*), then OMPL's path
@@ -43,10 +52,7 @@ class OmplPlanner : public Planner {
 
  private:
   grid::GridPlanSettings settings_;
-  SamplingParams sampling_;
-  long long seedParam_ = 0;
-  double timeBudget_ = 1;
-  int cellPixels_ = 1;
+  OmplSettings options_;
 
   grid::PlanningGrid grid_;
   std::optional<SamplingPlan> last_;

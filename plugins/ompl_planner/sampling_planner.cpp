@@ -43,13 +43,6 @@ const char* plannerTypeName(PlannerType t) {
   return "unknown";
 }
 
-std::optional<PlannerType> parsePlannerType(const std::string& name) {
-  for (PlannerType t : {PlannerType::RrtStar, PlannerType::PrmStar, PlannerType::RrtConnect,
-                        PlannerType::BitStar, PlannerType::InformedRrtStar})
-    if (name == plannerTypeName(t)) return t;
-  return std::nullopt;
-}
-
 double polylineCost(const CostGrid& grid, const std::vector<Point>& p) {
   double s = 0;
   for (std::size_t i = 1; i < p.size(); ++i) s += segmentCost(grid, p[i - 1], p[i]);

@@ -11,7 +11,6 @@
 #include <strata/planner.h>
 
 #include <cstdint>
-#include <optional>
 #include <string>
 #include <vector>
 
@@ -21,7 +20,6 @@ enum class PlannerType { RrtStar, PrmStar, RrtConnect, BitStar, InformedRrtStar 
 
 /// "rrt_star", "prm_star", "rrt_connect", "bit_star", "informed_rrt_star".
 const char* plannerTypeName(PlannerType t);
-std::optional<PlannerType> parsePlannerType(const std::string& name);
 
 /// What the optimizing planners minimise.
 enum class Objective {
