@@ -123,10 +123,11 @@ ObstacleGrid buildObstacleGrid(const ColoredMap& map, const GridParams& p) {
   } else {
     const double cells = cellsFor(box, p);
     const double side = std::max(box.xMax - box.xMin, box.yMax - box.yMin) / p.resolution;
-    if (cells > p.maxCells || !(side < 1e9)) {  // (a side must also fit the int cell indices)
+    const auto maxCells = static_cast<double>(p.maxCells);
+    if (cells > maxCells || !(side < 1e9)) {  // (a side must also fit the int cell indices)
       std::ostringstream msg;
       msg << "the obstacle grid over x " << box.xMin << " .. " << box.xMax << " m, y " << box.yMin
-          << " .. " << box.yMax << " m would need " << cells << " cells, more than " << p.maxCells
+          << " .. " << box.yMax << " m would need " << cells << " cells, more than " << maxCells
           << ": is a pose far off?";
       throw std::length_error(msg.str());
     }

@@ -33,11 +33,11 @@ struct GridParams {
   /// Rays sweep free space up to this distance from the scan origin (m); obstacle points
   /// farther away still mark their cells.
   double maxRange = 20.0;
-  bool sweepWithoutHit = true;  ///< rays without an obstacle sweep to maxRange (else nothing)
-  int minHits = 1;              ///< obstacle points needed to make a cell an obstacle
-  int minPasses = 1;            ///< ray passes needed to make a cell drivable
-  double margin = 1.0;          ///< unknown border around everything swept or hit (m)
-  double maxCells = 2e7;        ///< larger grids are refused (std::length_error)
+  bool sweepWithoutHit = true;       ///< rays without an obstacle sweep to maxRange (else nothing)
+  int minHits = 1;                   ///< obstacle points needed to make a cell an obstacle
+  int minPasses = 1;                 ///< ray passes needed to make a cell drivable
+  double margin = 1.0;               ///< unknown border around everything swept or hit (m)
+  std::int64_t maxCells = 20000000;  ///< larger grids are refused (std::length_error)
 
   /// Empty when usable, else what is wrong.
   std::string check() const;

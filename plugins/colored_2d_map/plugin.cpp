@@ -5,6 +5,7 @@
 #include <strata/grid/plan_params.h>
 #include <strata/grid/render.h>
 #include <strata/outputs.h>
+#include <strata/param_binding.h>
 #include <strata/registry.h>
 
 #include <mrpt/obs/CObservation2DRangeScan.h>
@@ -26,70 +27,103 @@ Pose toPose2D(const mrpt::poses::CPose3D& p) { return Pose(p.x(), p.y(), p.yaw()
 
 }  // namespace
 
-ParamSchema ColoredMapMapper::schema() {
-  ParamSchema s;
-  const GridParams g;
-  const ColoredMapImageOptions im;
-  s.string("landmark_label", "LANDMARK_SCAN")
-      .describe("Sensor label of the virtual landmark scan (red points; virtual_scans' default)");
-  s.string("obstacle_label", "OBSTACLE_SCAN")
-      .describe("Sensor label of the virtual obstacle scan (blue points, the grid map)");
-  s.string("product", "grid")
+namespace {
+
+using strata::ParamBinding;
+using S = ColoredMapSettings;
+
+// The scans read, the product's name and the obstacle grid (GridParams).
+ParamBinding<S> gridKeys() {
+  using G = GridParams;
+  return ParamBinding<S>()
+      .string("landmark_label", &S::landmarkLabel)
+      .describe("Sensor label of the virtual landmark scan (red points; virtual_scans' default)")
+      .string("obstacle_label", &S::obstacleLabel)
+      .describe("Sensor label of the virtual obstacle scan (blue points, the grid map)")
+      .string("product", &S::product)
       .describe(
           "The grid map is published as <instance>.<product> (COccupancyGridMap2D), its cost "
           "grid as <instance>.costgrid (strata::grid::CostGrid), its points as "
-          "<instance>.points");
-  s.real("resolution", g.resolution).unitIs("m").range(0.001, 100).describe("Grid cell size");
-  s.real("max_range", g.maxRange)
-      .unitIs("m")
-      .range(0, 1000)
-      .describe(
-          "Obstacle-scan rays sweep drivable cells up to this distance (to the obstacle point "
-          "when nearer); farther obstacle points still mark their cells");
-  s.boolean("sweep_without_obstacle", g.sweepWithoutHit)
-      .describe("Rays that found no obstacle sweep drivable cells up to max_range");
-  s.integer("min_hits", g.minHits)
-      .range(1, 1000000)
-      .describe("Obstacle points a cell needs to be an obstacle cell");
-  s.integer("min_passes", g.minPasses)
-      .range(1, 1000000)
-      .describe("Ray passes a cell (not an obstacle) needs to be drivable; else it is unknown");
-  s.real("margin", g.margin)
-      .unitIs("m")
-      .range(0, 1000)
-      .describe("Unknown border of the grid around everything swept or hit");
-  s.integer("max_cells", static_cast<long long>(g.maxCells))
-      .range(1, 4e9)
-      .describe(
-          "A grid larger than this is a data error (a pose far off); about 24 bytes per cell "
-          "with the planner's copy (2e7: 0.5 GB, 450 m x 450 m at 0.1 m)");
-  // The zones of the published cost grid, stated here once for every planner on it.
-  grid::declareZoneParams(s);
-  s.integer("publish_every", 0)
+          "<instance>.points")
+      .group(&S::grid,
+             ParamBinding<G>()
+                 .real("resolution", &G::resolution)
+                 .unitIs("m")
+                 .range(0.001, 100)
+                 .describe("Grid cell size")
+                 .real("max_range", &G::maxRange)
+                 .unitIs("m")
+                 .range(0, 1000)
+                 .describe("Obstacle-scan rays sweep drivable cells up to this distance (to the "
+                           "obstacle point when nearer); farther obstacle points still mark "
+                           "their cells")
+                 .boolean("sweep_without_obstacle", &G::sweepWithoutHit)
+                 .describe("Rays that found no obstacle sweep drivable cells up to max_range")
+                 .integer("min_hits", &G::minHits)
+                 .range(1, 1000000)
+                 .describe("Obstacle points a cell needs to be an obstacle cell")
+                 .integer("min_passes", &G::minPasses)
+                 .range(1, 1000000)
+                 .describe("Ray passes a cell (not an obstacle) needs to be drivable; else it is "
+                           "unknown")
+                 .real("margin", &G::margin)
+                 .unitIs("m")
+                 .range(0, 1000)
+                 .describe("Unknown border of the grid around everything swept or hit")
+                 .integer("max_cells", &G::maxCells)
+                 .range(1, 4e9)
+                 .describe("A grid larger than this is a data error (a pose far off); about 24 "
+                           "bytes per cell with the planner's copy (2e7: 0.5 GB, 450 m x 450 m "
+                           "at 0.1 m)"));
+}
+
+// Publishing during the run and the pictures.
+ParamBinding<S> outputKeys() {
+  using I = ColoredMapImageOptions;
+  return ParamBinding<S>()
+      .integer("publish_every", &S::publishEvery)
       .range(0, 1000000)
       .describe(
-          "Also publish the grid, its cost grid and the points during the run after every this "
-          "many new nodes (0: only in finalize, at the final poses)");
-  s.real("png_pixels_per_metre", im.pixelsPerMetre)
-      .unitIs("px/m")
-      .range(0.1, 1000)
-      .describe("colored_map.png scale");
-  s.integer("png_point_pixels", im.pointPixels)
-      .range(1, 20)
-      .describe("colored_map.png: side of the square per landmark / obstacle point");
-  s.integer("png_cell_pixels", 2).range(1, 16).describe("grid.png: pixels per grid cell");
+          "Also publish the grid, its cost grid and the points during the run after every "
+          "this many new nodes (0: only in finalize, at the final poses)")
+      .group(&S::image, ParamBinding<I>()
+                            .real("png_pixels_per_metre", &I::pixelsPerMetre)
+                            .unitIs("px/m")
+                            .range(0.1, 1000)
+                            .describe("colored_map.png scale")
+                            .integer("png_point_pixels", &I::pointPixels)
+                            .range(1, 20)
+                            .describe("colored_map.png: side of the square per landmark / "
+                                      "obstacle point"))
+      .integer("png_cell_pixels", &S::gridCellPixels)
+      .range(1, 16)
+      .describe("grid.png: pixels per grid cell");
+}
+
+const ParamBinding<S>& settingsBinding() {
+  // The zones of the published cost grid, stated here once for every planner on it.
+  static const auto b = gridKeys().group(&S::cost, grid::zoneBinding()).append(outputKeys());
+  return b;
+}
+
+}  // namespace
+
+ParamSchema ColoredMapMapper::schema() {
+  ParamSchema s;
+  settingsBinding().declare(s);
   return s;
 }
 
 void ColoredMapMapper::configure(const Params& params) {
   const std::string& file = context().configFile;
   const std::string& section = params.instance();
-  landmarkLabel_ = params.getString("landmark_label");
-  obstacleLabel_ = params.getString("obstacle_label");
-  if (landmarkLabel_.empty() || obstacleLabel_.empty() || landmarkLabel_ == obstacleLabel_)
-    throw ConfigError(file, section, landmarkLabel_.empty() ? "landmark_label" : "obstacle_label",
+  settings_ = settingsBinding().read(params);
+  const std::string& landmarkLabel = settings_.landmarkLabel;
+  const std::string& obstacleLabel = settings_.obstacleLabel;
+  if (landmarkLabel.empty() || obstacleLabel.empty() || landmarkLabel == obstacleLabel)
+    throw ConfigError(file, section, landmarkLabel.empty() ? "landmark_label" : "obstacle_label",
                       "landmark_label and obstacle_label must be two different, non-empty labels");
-  const std::string product = params.getString("product");
+  const std::string& product = settings_.product;
   if (product.empty())
     throw ConfigError(file, section, "product", "must name the product, e.g. product = grid");
   productName_ = context().instance + "." + product;
@@ -100,21 +134,8 @@ void ColoredMapMapper::configure(const Params& params) {
   if (costGridName_ == productName_)
     throw ConfigError(file, section, "product", "'costgrid' is the name of the cost grid product");
 
-  gridParams_.resolution = params.getReal("resolution");
-  gridParams_.maxRange = params.getReal("max_range");
-  gridParams_.sweepWithoutHit = params.getBool("sweep_without_obstacle");
-  gridParams_.minHits = static_cast<int>(params.getInt("min_hits"));
-  gridParams_.minPasses = static_cast<int>(params.getInt("min_passes"));
-  gridParams_.margin = params.getReal("margin");
-  gridParams_.maxCells = static_cast<double>(params.getInt("max_cells"));
-  if (const std::string why = gridParams_.check(); !why.empty())
+  if (const std::string why = settings_.grid.check(); !why.empty())
     throw ConfigError(file, section, "", why);
-
-  grid::readZoneParams(params, costParams_);
-  publishEvery_ = params.getInt("publish_every");
-  imageOptions_.pixelsPerMetre = params.getReal("png_pixels_per_metre");
-  imageOptions_.pointPixels = static_cast<int>(params.getInt("png_point_pixels"));
-  gridCellPixels_ = static_cast<int>(params.getInt("png_cell_pixels"));
 }
 
 std::vector<ProductDecl> ColoredMapMapper::provides() const {
@@ -139,8 +160,8 @@ void ColoredMapMapper::followTrajectory(const Trajectory& trajectory, bool force
 void ColoredMapMapper::process(const Frame& frame, const Trajectory& trajectory) {
   ++frames_;
   followTrajectory(trajectory, false);
-  const auto landmark = frame.find<mrpt::obs::CObservation2DRangeScan>(landmarkLabel_);
-  const auto obstacle = frame.find<mrpt::obs::CObservation2DRangeScan>(obstacleLabel_);
+  const auto landmark = frame.find<mrpt::obs::CObservation2DRangeScan>(settings_.landmarkLabel);
+  const auto obstacle = frame.find<mrpt::obs::CObservation2DRangeScan>(settings_.obstacleLabel);
   if (!landmark && !obstacle) {
     ++framesWithoutScans_;
     return;
@@ -159,7 +180,7 @@ void ColoredMapMapper::process(const Frame& frame, const Trajectory& trajectory)
   } else {
     ++nodesWithoutPose_;
   }
-  const std::string* converting = &landmarkLabel_;
+  const std::string* converting = &settings_.landmarkLabel;
   try {
     ScanConversion st;
     if (landmark) {
@@ -168,7 +189,7 @@ void ColoredMapMapper::process(const Frame& frame, const Trajectory& trajectory)
       raysRejected_ += st.nonFinite;
       ++landmarkScans_;
     }
-    converting = &obstacleLabel_;
+    converting = &settings_.obstacleLabel;
     if (obstacle) {
       obstacleRaysInRobotFrame(*obstacle, node.obstacleOrigin, node.obstacleRays, &st);
       node.hasObstacleScan = true;
@@ -179,21 +200,22 @@ void ColoredMapMapper::process(const Frame& frame, const Trajectory& trajectory)
     throw DataError(frame.sourceRecord, frame.index,
                     "virtual scan '" + *converting + "': " + e.what());
   }
-  const Box nodeBox = nodeReach(node, gridParams_);
+  const Box nodeBox = nodeReach(node, settings_.grid);
   Box grown = reach_;
   grown.add(nodeBox);
-  if (cellsFor(grown, gridParams_) > gridParams_.maxCells) {
+  if (cellsFor(grown, settings_.grid) > static_cast<double>(settings_.grid.maxCells)) {
     char buf[256];
     std::snprintf(buf, sizeof buf,
                   "this node would grow the grid to %.3g cells (x %.1f..%.1f, y %.1f..%.1f m), "
                   "above max_cells = %.3g: is the pose right?",
-                  cellsFor(grown, gridParams_), grown.xMin, grown.xMax, grown.yMin, grown.yMax,
-                  gridParams_.maxCells);
+                  cellsFor(grown, settings_.grid), grown.xMin, grown.xMax, grown.yMin, grown.yMax,
+                  static_cast<double>(settings_.grid.maxCells));
     throw DataError(frame.sourceRecord, frame.index, buf);
   }
   reach_ = grown;
   map_.add(std::move(node));
-  if (publishEvery_ > 0 && ++nodesSincePublish_ >= static_cast<std::size_t>(publishEvery_)) {
+  if (settings_.publishEvery > 0 &&
+      ++nodesSincePublish_ >= static_cast<std::size_t>(settings_.publishEvery)) {
     publish();
     nodesSincePublish_ = 0;
   }
@@ -205,7 +227,7 @@ void ColoredMapMapper::trajectoryFinal(const Trajectory& trajectory) {
 
 void ColoredMapMapper::publish() {
   try {
-    grid_ = buildObstacleGrid(map_, gridParams_);
+    grid_ = buildObstacleGrid(map_, settings_.grid);
   } catch (const std::length_error& e) {
     throw DataError(context().instance, DataError::kNoRecord, e.what());
   }
@@ -215,7 +237,7 @@ void ColoredMapMapper::publish() {
   // object each time: a planner may still hold the previous one.
   costGrid_ = std::make_shared<grid::CostGrid>(grid::CostGrid::fromClasses(
       grid_->classes, grid_->width, grid_->height, published_->getResolution(),
-      published_->getXMin(), published_->getYMin(), costParams_));
+      published_->getXMin(), published_->getYMin(), settings_.cost));
   context().products->put(productName_, published_, context().instance);
   context().products->put(costGridName_, costGrid_, context().instance);
   context().products->put<mrpt::maps::CPointsMap>(
@@ -228,8 +250,8 @@ void ColoredMapMapper::publish() {
 
 void ColoredMapMapper::finalize() {
   if (frames_ > 0 && map_.nodes().empty())
-    context().log.warn("no frame had a scan labelled '" + landmarkLabel_ + "' or '" +
-                       obstacleLabel_ + "': the map and the grid are empty");
+    context().log.warn("no frame had a scan labelled '" + settings_.landmarkLabel + "' or '" +
+                       settings_.obstacleLabel + "': the map and the grid are empty");
   publish();
 }
 
@@ -243,7 +265,7 @@ void ColoredMapMapper::save() {
   writeTextFile(joinPath(dir, "obstacles.txt"), pointsText(obstacles));
   writeTextFile(joinPath(dir, "nodes.txt"), pointsText(nodes));
 
-  ColoredMapImageOptions im = imageOptions_;
+  ColoredMapImageOptions im = settings_.image;
   char caption[200];
   std::snprintf(caption, sizeof caption, "%s: Colored 2D map, %zu nodes%s",
                 context().instance.c_str(), nodes.size(),
@@ -258,7 +280,7 @@ void ColoredMapMapper::save() {
   grid::saveGridmapGz(*published_, joinPath(dir, "grid.gridmap.gz"));
   std::snprintf(caption, sizeof caption, "%s: grid from %zu obstacle points", productName_.c_str(),
                 grid_->hitPoints);
-  const auto gridPicture = grid::renderZones(*costGrid_, gridCellPixels_, caption);
+  const auto gridPicture = grid::renderZones(*costGrid_, settings_.gridCellPixels, caption);
   const std::string gridPng = joinPath(dir, "grid.png");
   writeAtomically(gridPng, [&](const std::string& tmp) {
     if (!gridPicture.saveToFile(tmp)) throw OutputError(gridPng, "cannot write the PNG");

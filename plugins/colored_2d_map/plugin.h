@@ -16,6 +16,19 @@
 
 namespace strata::colored_2d_map {
 
+/// Everything the mapper reads; the initializers (and those of the member structs) are the
+/// defaults.
+struct ColoredMapSettings {
+  std::string landmarkLabel = "LANDMARK_SCAN";  ///< virtual_scans' labels
+  std::string obstacleLabel = "OBSTACLE_SCAN";
+  std::string product = "grid";  ///< the grid is published as <instance>.<product>
+  GridParams grid;
+  grid::CostParams cost;       ///< the zones of the published cost grid (thresholds unused)
+  long long publishEvery = 0;  ///< nodes between publications during the run; 0: finalize only
+  ColoredMapImageOptions image;
+  int gridCellPixels = 2;  ///< grid.png pixels per cell
+};
+
 /// Builds the Colored 2D map ([urban] Sec. III, Fig. 8) from the virtual landmark and
 /// obstacle scans of each frame (labels `landmark_label`, `obstacle_label`, as virtual_scans
 /// adds them) and publishes its grid map as `<instance>.<product>` (COccupancyGridMap2D) in
@@ -51,12 +64,8 @@ class ColoredMapMapper : public Mapper {
   void followTrajectory(const Trajectory& trajectory, bool force);
   void publish();
 
-  std::string landmarkLabel_, obstacleLabel_, productName_, pointsName_, costGridName_;
-  GridParams gridParams_;
-  grid::CostParams costParams_;
-  ColoredMapImageOptions imageOptions_;
-  int gridCellPixels_ = 2;
-  long long publishEvery_ = 0;
+  ColoredMapSettings settings_;
+  std::string productName_, pointsName_, costGridName_;
 
   ColoredMap map_;
   Box reach_;  // running extent of the nodes' grid contribution (growth check)
