@@ -169,11 +169,17 @@ PipelineConfig buildPipelineConfig(std::string file, std::string baseDir,
 
 std::string formatSection(const std::string& name, const ParamSchema& schema,
                           const std::map<std::string, std::string>& values,
-                          const std::string& header) {
+                          const std::string& header, const std::vector<std::string>& unused) {
   std::ostringstream out;
   out << "[" << name << "]\n";
   if (!header.empty()) out << header << "\n";
+  if (!unused.empty()) {
+    out << "; not used by this configuration (left out):";
+    for (const auto& key : unused) out << " " << key;
+    out << "\n";
+  }
   for (const auto& spec : schema.specs()) {
+    if (std::find(unused.begin(), unused.end(), spec.name) != unused.end()) continue;
     out << "; " << spec.description << " (" << paramTypeName(spec.type);
     if (!spec.unit.empty()) out << ", " << spec.unit;
     if (spec.minValue || spec.maxValue) {

@@ -52,9 +52,11 @@ PipelineConfig buildPipelineConfig(std::string file, std::string baseDir,
                                    std::vector<std::string> order,
                                    const std::vector<Override>& overrides);
 
-/// One INI section with a comment line per key (type, unit, range, description).
+/// One INI section with a comment line per key (type, unit, range, description). The keys in
+/// `unused` are left out, named in one comment line instead (Plugin::unusedKeys()).
 std::string formatSection(const std::string& name, const ParamSchema& schema,
                           const std::map<std::string, std::string>& values,
-                          const std::string& header = {});
+                          const std::string& header = {},
+                          const std::vector<std::string>& unused = {});
 
 }  // namespace strata

@@ -407,7 +407,7 @@ std::string Host::resolvedConfig() const {
   for (const auto& inst : instances_) {
     std::map<std::string, std::string> values = inst->params.values();
     out << formatSection(inst->name, inst->descriptor->schema, values,
-                         "plugin = " + inst->descriptor->name)
+                         "plugin = " + inst->descriptor->name, inst->plugin->unusedKeys())
         << "\n";
   }
   return out.str();

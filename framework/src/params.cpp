@@ -205,8 +205,11 @@ std::vector<std::string> labels(const std::string& text) {
 // ---- values -------------------------------------------------------------------------------
 
 Params::Params(std::string instance, std::map<std::string, std::string> values,
-               const ParamSchema* schema)
-    : instance_(std::move(instance)), values_(std::move(values)), schema_(schema) {}
+               const ParamSchema* schema, std::set<std::string> given)
+    : instance_(std::move(instance)),
+      values_(std::move(values)),
+      schema_(schema),
+      given_(std::move(given)) {}
 
 const std::string& Params::raw(const std::string& key, ParamType expected) const {
   auto it = values_.find(key);
@@ -360,11 +363,13 @@ Params resolveParams(const ParamSchema& schema, const std::map<std::string, std:
       throw ConfigError(file, instance, key, "unknown key" + didYouMean(key, known));
   }
   std::map<std::string, std::string> values;
+  std::set<std::string> givenKeys;
   for (const auto& spec : schema.specs()) {
     auto it = given.find(spec.name);
     std::string value;
     if (it != given.end()) {
       value = it->second;
+      givenKeys.insert(spec.name);
     } else if (spec.required) {
       throw ConfigError(file, instance, spec.name,
                         "required " + std::string(paramTypeName(spec.type)) + " is missing (" +
@@ -386,7 +391,7 @@ Params resolveParams(const ParamSchema& schema, const std::map<std::string, std:
     }
     values[spec.name] = value;
   }
-  return Params(instance, std::move(values), &schema);
+  return Params(instance, std::move(values), &schema, std::move(givenKeys));
 }
 
 }  // namespace strata

@@ -63,6 +63,10 @@ void GridAStarPlanner::configure(const Params& params) {
   options_ = astarBinding().read(params);
 }
 
+std::vector<std::string> GridAStarPlanner::unusedKeys() const {
+  return grid::unusedCostKeys(settings_);
+}
+
 std::vector<ProductDecl> GridAStarPlanner::needs() const {
   return grid::gridProductNeeds(settings_);
 }

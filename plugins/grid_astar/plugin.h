@@ -36,6 +36,8 @@ class GridAStarPlanner : public Planner {
   static ParamSchema schema();
 
   void configure(const Params& params) override;
+  /// The cost keys beside a published cost grid (grid::unusedCostKeys()).
+  std::vector<std::string> unusedKeys() const override;
   std::vector<ProductDecl> needs() const override;
   /// The last plan, as planProductName(instance) (strata/planner.h).
   std::vector<ProductDecl> provides() const override;

@@ -111,6 +111,8 @@ void OmplPlanner::configure(const Params& params) {
   searchBinding().readInto(params, options_);
 }
 
+std::vector<std::string> OmplPlanner::unusedKeys() const { return grid::unusedCostKeys(settings_); }
+
 std::vector<ProductDecl> OmplPlanner::needs() const { return grid::gridProductNeeds(settings_); }
 
 PlanRequest OmplPlanner::configuredRequest() const {

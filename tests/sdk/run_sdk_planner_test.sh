@@ -88,4 +88,21 @@ echo "across the bike rack: wavefront $wave m, grid_astar $astar m (straight lin
 awk -v w="$wave" -v a="$astar" 'BEGIN { exit !(w > 6.8 && a > 6.8 && w <= 1.42 * a && a <= 1.42 * w) }' \
   || fail "lengths out of bounds"
 tr -d ' \n' <"$work/run/run.json" | has '"cost_grid":"published"' || fail "not on the published cost grid"
+# The run folder's config.ini shows only what applies: no cost key in either planner's section
+# (they plan on [cmap]'s grid), and it runs again; a cost key given beside the cost grid, even
+# at its default value, is a ConfigError naming the section and key.
+for planner in astar wavefront; do
+  section=$(awk -v s="[$planner]" '$0 == s { on = 1; next } /^\[/ { on = 0 } on' "$work/run/config.ini")
+  has "^; not used by this configuration (left out): robot_radius avoid_zone" <<<"$section" \
+    || fail "[$planner] in config.ini does not name its unused cost keys"
+  if has "^robot_radius = " <<<"$section"; then fail "[$planner] in config.ini lists robot_radius"; fi
+done
+"$strata" check "$work/run/config.ini" >"$work/check.log" 2>&1 || fail "config.ini does not check: $(cat "$work/check.log")"
+set +e
+"$strata" check "$work/pipeline.ini" --set astar.robot_radius=0.3 >"$work/given.log" 2>&1
+rc=$?
+set -e
+[ "$rc" = 2 ] || fail "a default-valued robot_radius beside the cost grid: exit $rc, not 2"
+has "\[astar\] robot_radius" <"$work/given.log" || has "astar.*robot_radius" <"$work/given.log" \
+  || fail "the error does not name [astar] robot_radius: $(cat "$work/given.log")"
 echo "out-of-tree planner built against the installed SDK planned on colored_2d_map's cost grid"

@@ -101,22 +101,16 @@ void checkCellClassParams(const Params& params, const std::string& configFile,
                           params.values().at("occupied_threshold") + ")");
 }
 
-// A cost grid brings its robot and zones: a cost key of this planner that differs from its
-// default would be silently unused, so it is refused, naming the key.
+// A cost grid brings its robot and zones: a cost key given beside it would be silently unused
+// (whatever its value, the default's too), so it is refused, naming the key.
 void refuseCostParams(const Params& params, const std::string& configFile) {
-  ParamSchema cost;
-  declareCostGridParams(cost);
-  for (const ParamSpec& spec : cost.specs()) {
-    const bool isDefault = spec.type == ParamType::Real
-                               ? params.getReal(spec.name) == *parse::real(*spec.defaultValue)
-                               : params.getString(spec.name) == *spec.defaultValue;
-    if (!isDefault)
-      throw ConfigError(configFile, params.instance(), spec.name,
+  for (const std::string& key : costGridBinding().keys())
+    if (params.given(key))
+      throw ConfigError(configFile, params.instance(), key,
                         "map '" + params.getString("map") +
                             "' is a cost grid, inflated by its publisher with its own robot "
                             "and zones: state " +
-                            spec.name + " there (once per pipeline), or plan on an occupancy grid");
-  }
+                            key + " there (once per pipeline), or plan on an occupancy grid");
 }
 
 }  // namespace
@@ -134,6 +128,10 @@ GridPlanSettings readGridPlanParams(const Params& params, const std::string& con
     checkCellClassParams(params, configFile, g.cost);
   }
   return g;
+}
+
+std::vector<std::string> unusedCostKeys(const GridPlanSettings& s) {
+  return s.costGridMap ? costGridBinding().keys() : std::vector<std::string>{};
 }
 
 std::vector<ProductDecl> gridProductNeeds(const GridPlanSettings& s) {

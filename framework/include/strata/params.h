@@ -12,6 +12,7 @@
 
 #include <map>
 #include <optional>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -88,8 +89,9 @@ class ParamSchema {
 class Params {
  public:
   Params() = default;
-  Params(std::string instance, std::map<std::string, std::string> values,
-         const ParamSchema* schema);
+  /// `given`: the keys the section itself gave (resolveParams()); the others hold defaults.
+  Params(std::string instance, std::map<std::string, std::string> values, const ParamSchema* schema,
+         std::set<std::string> given = {});
 
   bool getBool(const std::string& key) const;
   long long getInt(const std::string& key) const;
@@ -103,6 +105,10 @@ class Params {
 
   /// True when the key has a non-empty value.
   bool has(const std::string& key) const;
+  /// True when the config section gave the key, whatever its value (even the default's text);
+  /// false when the value is the schema's default. For keys that do not apply to the
+  /// configuration other keys chose: giving one is an error, not a silently unused value.
+  bool given(const std::string& key) const { return given_.count(key) != 0; }
   const std::string& instance() const { return instance_; }
   const std::map<std::string, std::string>& values() const { return values_; }
 
@@ -111,6 +117,7 @@ class Params {
   std::string instance_;
   std::map<std::string, std::string> values_;
   const ParamSchema* schema_ = nullptr;
+  std::set<std::string> given_;
 };
 
 /// Validate the keys an instance's section gives against its schema and fill in defaults.

@@ -54,6 +54,11 @@ class Plugin {
   /// express (an empty file or section is filled in by the host).
   virtual void configure(const Params& params) = 0;
 
+  /// Keys of the schema that this configured instance does not use (a planner's cost keys when
+  /// it plans on a published cost grid), known right after configure(). The run folder's
+  /// config.ini leaves them out, so it shows only what applies and runs again.
+  virtual std::vector<std::string> unusedKeys() const { return {}; }
+
   /// Products this instance publishes and needs, known right after configure().
   virtual std::vector<ProductDecl> provides() const { return {}; }
   virtual std::vector<ProductDecl> needs() const { return {}; }

@@ -31,7 +31,7 @@
 #include <vector>
 
 /// Bumped on any change of the manifest layout or of the SDK's class layouts.
-#define STRATA_ABI_VERSION 2u
+#define STRATA_ABI_VERSION 3u
 
 extern "C" {
 

@@ -96,6 +96,13 @@ TEST_F(Config, FormatSectionRoundTrips) {
   EXPECT_NE(text.find("[inst]\nplugin = p\n"), std::string::npos) << text;
   EXPECT_NE(text.find("; radius (real, m, range 0..1)\nr = 0.25\n"), std::string::npos) << text;
   EXPECT_NE(text.find("c = x"), std::string::npos);
+  // Keys a configured plugin does not use are named once and left out.
+  const std::string without = formatSection("inst", s, {{"r", "0.25"}}, "plugin = p", {"r"});
+  EXPECT_NE(without.find("[inst]\nplugin = p\n; not used by this configuration (left out): r\n"),
+            std::string::npos)
+      << without;
+  EXPECT_EQ(without.find("r = "), std::string::npos) << without;
+  EXPECT_NE(without.find("c = x"), std::string::npos);
 }
 
 }  // namespace

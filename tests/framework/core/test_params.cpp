@@ -42,6 +42,17 @@ TEST(Params, DefaultsFilledAndTyped) {
   EXPECT_FALSE(p.has("file"));
 }
 
+TEST(Params, GivenKnowsTheKeysTheSectionGaveNotTheDefaults) {
+  // "80" is the default's text: given all the same.
+  const Params p = resolve({{"goal", "1 2 90"}, {"max_range", "80"}, {"plugin", "x"}});
+  EXPECT_TRUE(p.given("goal"));
+  EXPECT_TRUE(p.given("max_range"));
+  EXPECT_FALSE(p.given("beams"));
+  EXPECT_FALSE(p.given("plugin"));  // the host's key, not a parameter
+  EXPECT_FALSE(p.given("no_such_key"));
+  EXPECT_FALSE(Params().given("goal"));
+}
+
 TEST(Params, RelativePathsResolveAgainstConfigFolder) {
   const Params p = resolve({{"goal", "0 0 0"}, {"file", "../data/log.rawlog"}});
   EXPECT_EQ(p.getPath("file"), "/data/data/log.rawlog");

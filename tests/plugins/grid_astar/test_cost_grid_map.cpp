@@ -18,6 +18,7 @@
 #include <map>
 #include <string>
 #include <typeindex>
+#include <vector>
 
 using strata::grid_astar::GridAStarPlanner;
 using Values = std::map<std::string, std::string>;
@@ -80,7 +81,7 @@ TEST(GridAStarOnCostGrid, SamePlanAsOnTheOccupancyGridWithoutInflatingAgain) {
   std::filesystem::remove_all(onCostGrid.outputDir());
 }
 
-TEST(GridAStarOnCostGrid, ItsOwnCostKeysAreAConfigErrorNamingTheKey) {
+TEST(GridAStarOnCostGrid, ItsOwnCostKeysGivenAreAConfigErrorNamingTheKeyWhateverTheValue) {
   strata::Products products;
   for (const auto& [key, value] : Values{{"robot_radius", "0.45"},
                                          {"avoid_zone", "0.2"},
@@ -100,12 +101,28 @@ TEST(GridAStarOnCostGrid, ItsOwnCostKeysAreAConfigErrorNamingTheKey) {
       EXPECT_NE(std::string(e.what()).find("cost grid"), std::string::npos) << e.what();
     }
   }
-  // A default value is what a run folder's config.ini lists for every key: it runs again.
-  Values v = request("m.costgrid");
-  v["robot_radius"] = "0.3";
-  v["unknown"] = "avoid";
-  strata::testing::Harness<GridAStarPlanner> h(v, &products);
+  // Given at its default value, a cost key is refused too: the cost grid's settings would win.
+  for (const auto& [key, value] : Values{{"robot_radius", "0.3"}, {"unknown", "avoid"}}) {
+    Values v = request("m.costgrid");
+    v[key] = value;
+    try {
+      strata::testing::Harness<GridAStarPlanner> h(v, &products);
+      ADD_FAILURE() << key << " = " << value << " accepted";
+      std::filesystem::remove_all(h.outputDir());
+    } catch (const strata::ConfigError& e) {
+      EXPECT_EQ(e.key(), key);
+      EXPECT_EQ(e.section(), "under_test") << e.what();
+    }
+  }
+  // Not given, they are the planner's unused keys (config.ini leaves them out).
+  strata::testing::Harness<GridAStarPlanner> h(request("m.costgrid"), &products);
   std::filesystem::remove_all(h.outputDir());
+  EXPECT_EQ(h.plugin().unusedKeys(),
+            (std::vector<std::string>{"robot_radius", "avoid_zone", "avoid_cost", "unknown",
+                                      "unknown_cost", "occupied_threshold", "free_threshold"}));
+  strata::testing::Harness<GridAStarPlanner> onOccupancy(request("m.grid"), &products, "own");
+  std::filesystem::remove_all(onOccupancy.outputDir());
+  EXPECT_TRUE(onOccupancy.plugin().unusedKeys().empty());
   // Planning before the cost grid is published is a wiring error, not a plan status.
   EXPECT_THROW(h.plugin().plan(h.plugin().configuredRequest()), strata::Error);
 }

@@ -454,3 +454,38 @@ TEST(OmplPlannerPlugin, StatusesSeedAndConfigErrors) {
   strata::testing::Harness<OmplPlanner> h2(baseParams(), &none, "planner");
   EXPECT_THROW(h2.plugin().plan(h2.plugin().configuredRequest()), strata::Error);
 }
+
+TEST(OmplPlannerPlugin, OnACostGridItsOwnCostKeysAreRefusedWhenGivenAndLeftOutOtherwise) {
+  strata::Products products;
+  auto onCostGrid = baseParams();
+  onCostGrid["map"] = "m.costgrid";
+  // Given beside a published cost grid, a cost key is a ConfigError naming the section and key,
+  // at the default's value too (the cost grid's own settings would win).
+  for (const auto& [key, value] : std::map<std::string, std::string>{{"robot_radius", "0.3"},
+                                                                     {"avoid_zone", "0.5"},
+                                                                     {"unknown", "avoid"},
+                                                                     {"free_threshold", "0.4"}}) {
+    auto v = onCostGrid;
+    v[key] = value;
+    try {
+      strata::testing::Harness<OmplPlanner> h(v, &products, "planner");
+      ADD_FAILURE() << key << " = " << value << " accepted";
+      std::filesystem::remove_all(h.outputDir());
+    } catch (const strata::ConfigError& e) {
+      EXPECT_EQ(e.section(), "planner");
+      EXPECT_EQ(e.key(), key);
+      EXPECT_NE(std::string(e.what()).find("is a cost grid"), std::string::npos) << e.what();
+    }
+  }
+  strata::testing::Harness<OmplPlanner> h(onCostGrid, &products, "planner");
+  EXPECT_EQ(h.plugin().unusedKeys().size(), 7u);
+  EXPECT_EQ(h.plugin().unusedKeys().front(), "robot_radius");
+  EXPECT_EQ(h.plugin().needs()[0].name, "m.costgrid");
+  std::filesystem::remove_all(h.outputDir());
+  // On an occupancy grid every key applies, given or not.
+  auto own = baseParams();
+  own["robot_radius"] = "0.3";
+  strata::testing::Harness<OmplPlanner> h2(own, &products, "planner");
+  EXPECT_TRUE(h2.plugin().unusedKeys().empty());
+  std::filesystem::remove_all(h2.outputDir());
+}

@@ -32,6 +32,7 @@ class WavefrontPlanner : public strata::Planner {
     settings_ = grid::readGridPlanParams(p, context().configFile);
     timeBudget_ = p.getReal("time_budget");
   }
+  std::vector<std::string> unusedKeys() const override { return grid::unusedCostKeys(settings_); }
   std::vector<strata::ProductDecl> needs() const override {
     return grid::gridProductNeeds(settings_);
   }

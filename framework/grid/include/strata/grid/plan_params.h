@@ -55,10 +55,13 @@ void readZoneParams(const Params& params, CostParams& cost);
 
 /// Reads and checks the request and, unless `map` names a cost grid, the cost grid's parameters;
 /// throws ConfigError naming `configFile`, the section and key. With a cost grid as the map, a
-/// cost parameter set to anything but its default is a ConfigError naming the key (the robot and
-/// its zones are stated once, at the grid's publisher). A value equal to the default cannot be
-/// told from an unset key: a run folder's config.ini lists every key and must run again.
+/// cost key the section gives is a ConfigError naming the key, whatever its value (the robot
+/// and its zones are stated once, at the grid's publisher; Params::given()).
 GridPlanSettings readGridPlanParams(const Params& params, const std::string& configFile);
+
+/// The cost keys a planner does not use with these settings (all of them beside a cost grid,
+/// else none): what its Plugin::unusedKeys() returns, so config.ini leaves them out.
+std::vector<std::string> unusedCostKeys(const GridPlanSettings& settings);
 
 /// The glue every grid planner shares: the product it needs (a CostGrid or a
 /// COccupancyGridMap2D), its configured request and the zone counts for report().
