@@ -61,8 +61,8 @@ find_package(mrpt-serialization REQUIRED)
 find_package(mrpt-img REQUIRED)
 find_package(Threads REQUIRED)
 
+include(StrataPlugin)  # strata_target_warnings(), and the plugin helpers
 add_subdirectory(framework)
-include(StrataPlugin)
 
 # Every folder of plugins/ with a CMakeLists.txt is a plugin; adding one needs no edit here.
 file(GLOB strata_plugin_dirs LIST_DIRECTORIES true ${CMAKE_CURRENT_SOURCE_DIR}/plugins/*)

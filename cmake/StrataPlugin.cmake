@@ -12,9 +12,19 @@ function(_strata_refuse_other_cores caller name)
   endforeach()
 endfunction()
 
-# The project's warning flags, set here once for every plugin and core.
-function(_strata_warnings target)
-  if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
+# strata_target_warnings(<target> [PEDANTIC])
+#
+# The project's warning flags, set here once: -Wall -Wextra (and -Wpedantic with PEDANTIC, the
+# SDK's libraries and the strata command). Every plugin and core gets them from the helpers
+# below; the tests from strata_add_test(), benchmarks and tools from their folders' CMakeLists.
+function(strata_target_warnings target)
+  cmake_parse_arguments(ARG "PEDANTIC" "" "" ${ARGN})
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
+    return()
+  endif()
+  if(ARG_PEDANTIC)
+    target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic)
+  else()
     target_compile_options(${target} PRIVATE -Wall -Wextra)
   endif()
 endfunction()
@@ -34,7 +44,7 @@ function(strata_add_plugin name)
   set(target strata_${name})
   add_library(${target} MODULE ${ARG_SOURCES})
   target_link_libraries(${target} PRIVATE strata::framework ${ARG_LIBRARIES})
-  _strata_warnings(${target})
+  strata_target_warnings(${target})
   # Installed plugins find the SDK's component libraries (libstrata_rosmsg) beside libstrata:
   # <prefix>/lib from <prefix>/lib/strata/plugins, or where they were linked from.
   set_target_properties(${target} PROPERTIES
@@ -66,5 +76,5 @@ function(strata_add_core name)
   target_include_directories(${target} PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
   target_link_libraries(${target} PUBLIC ${ARG_LIBRARIES})
   set_target_properties(${target} PROPERTIES POSITION_INDEPENDENT_CODE ON)
-  _strata_warnings(${target})
+  strata_target_warnings(${target})
 endfunction()

@@ -18,7 +18,7 @@ target_include_directories(strata_framework
 target_link_libraries(strata_framework
   PUBLIC mrpt::obs mrpt::poses mrpt::config mrpt::system mrpt::io mrpt::serialization
   PRIVATE ${CMAKE_DL_LIBS} ZLIB::ZLIB BZip2::BZip2 nlohmann_json::nlohmann_json)
-target_compile_options(strata_framework PRIVATE -Wall -Wextra -Wpedantic)
+strata_target_warnings(strata_framework PEDANTIC)
 target_compile_definitions(strata_framework PRIVATE
   STRATA_INSTALL_PLUGIN_DIR="${CMAKE_INSTALL_PREFIX}/${STRATA_INSTALL_PLUGIN_DIR}")
 
@@ -30,7 +30,7 @@ file(GLOB strata_registration_sources CONFIGURE_DEPENDS
 add_library(strata_registration STATIC ${strata_registration_sources})
 target_include_directories(strata_registration PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(strata_registration PUBLIC strata::framework mrpt::maps Eigen3::Eigen)
-target_compile_options(strata_registration PRIVATE -Wall -Wextra -Wpedantic)
+strata_target_warnings(strata_registration PEDANTIC)
 
 # The `strata` command.
 file(GLOB strata_cli_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cpp)
@@ -38,7 +38,7 @@ add_executable(strata ${strata_cli_sources})
 target_link_libraries(strata PRIVATE strata::framework strata_registration
   nlohmann_json::nlohmann_json)
 target_include_directories(strata PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
-target_compile_options(strata PRIVATE -Wall -Wextra -Wpedantic)
+strata_target_warnings(strata PEDANTIC)
 set_target_properties(strata PROPERTIES INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
 
 # SDK components (installed; find_package(strata COMPONENTS <name>)).

@@ -29,6 +29,7 @@ endif()
 function(strata_add_test name)
   cmake_parse_arguments(ARG "SDK" "" "SOURCES;LIBRARIES;LABELS;PROPERTIES;SYSTEM_CASES" ${ARGN})
   add_executable(${name} ${ARG_SOURCES})
+  strata_target_warnings(${name})
   target_link_libraries(${name} PRIVATE GTest::gtest GTest::gtest_main ${ARG_LIBRARIES})
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)
   target_compile_definitions(${name} PRIVATE

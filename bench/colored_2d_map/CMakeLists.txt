@@ -10,5 +10,4 @@ if(TARGET strata_sim_world_core AND TARGET strata_virtual_scans_core
     ${PROJECT_SOURCE_DIR}/tests/plugins/colored_2d_map)
   target_compile_definitions(bench_colored_2d_map PRIVATE
     STRATA_BENCH_WORLDS="${PROJECT_SOURCE_DIR}/datasets/worlds")
-  target_compile_options(bench_colored_2d_map PRIVATE -Wall -Wextra)
 endif()

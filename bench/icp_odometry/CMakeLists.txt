@@ -4,7 +4,6 @@ if(TARGET strata_carmen_source_core)
   add_executable(bench_icp_odometry bench_icp_odometry.cpp)
   target_link_libraries(bench_icp_odometry PRIVATE
     strata_icp_odometry_core strata_carmen_source_core strata::framework mrpt::slam)
-  target_compile_options(bench_icp_odometry PRIVATE -Wall -Wextra)
   target_compile_definitions(bench_icp_odometry PRIVATE
     BENCH_SHARED_DATASETS="${PROJECT_SOURCE_DIR}/../shared/datasets")
 else()

@@ -10,5 +10,4 @@ if(TARGET strata_layered_contours_core AND TARGET strata_sim_world_core)
                         strata_sim_world_core strata::framework opencv_imgcodecs)
   target_compile_definitions(bench_layered_contours PRIVATE
     STRATA_LC_OFFICE_WORLD="${PROJECT_SOURCE_DIR}/datasets/worlds/office.world")
-  target_compile_options(bench_layered_contours PRIVATE -Wall -Wextra)
 endif()

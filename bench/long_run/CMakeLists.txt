@@ -7,7 +7,6 @@ if(TARGET strata_carmen_source AND TARGET strata_icp_odometry AND TARGET strata_
   target_link_libraries(bench_long_run PRIVATE strata::framework ${OpenCV_LIBS})
   target_include_directories(bench_long_run PRIVATE ${PROJECT_SOURCE_DIR}/framework/src
                                                     ${OpenCV_INCLUDE_DIRS})
-  target_compile_options(bench_long_run PRIVATE -Wall -Wextra)
   target_compile_definitions(bench_long_run PRIVATE
     BENCH_SHARED_DATASETS="${PROJECT_SOURCE_DIR}/../shared/datasets")
   add_dependencies(bench_long_run strata_carmen_source strata_icp_odometry strata_network_slam

@@ -15,7 +15,6 @@ if(TARGET strata_sim_world_core AND TARGET strata_rawlog_source_core)
   endif()
   target_compile_definitions(bench_model_localizer PRIVATE
     BENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-  target_compile_options(bench_model_localizer PRIVATE -Wall -Wextra)
 else()
   message(STATUS "bench_model_localizer: sim_world or rawlog_source missing, benchmark not built")
 endif()

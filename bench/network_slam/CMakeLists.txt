@@ -4,7 +4,6 @@ if(TARGET strata_network_slam_core AND TARGET strata_carmen_source_core)
   add_executable(bench_network_slam bench_network_slam.cpp)
   target_link_libraries(bench_network_slam PRIVATE strata_network_slam_core
     strata_carmen_source_core strata::framework)
-  target_compile_options(bench_network_slam PRIVATE -Wall -Wextra)
   target_compile_definitions(bench_network_slam PRIVATE
     BENCH_SHARED_DATASETS="${PROJECT_SOURCE_DIR}/../shared/datasets")
 endif()

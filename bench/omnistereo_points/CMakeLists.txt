@@ -5,7 +5,6 @@ if(TARGET strata_sim_world_core AND TARGET strata_omnistereo_points_core)
   add_executable(bench_omnistereo_points bench_omnistereo_points.cpp)
   target_link_libraries(bench_omnistereo_points PRIVATE strata_omnistereo_points_core
                         strata_sim_world_core)
-  target_compile_options(bench_omnistereo_points PRIVATE -Wall -Wextra)
   target_compile_definitions(bench_omnistereo_points PRIVATE
     STRATA_WORLDS_DIR="${PROJECT_SOURCE_DIR}/datasets/worlds")
 else()

@@ -7,6 +7,5 @@ endif()
 add_executable(bench_ompl_planner bench_ompl_planner.cpp)
 target_link_libraries(bench_ompl_planner PRIVATE strata_ompl_planner_core strata_grid_astar_core
                       strata_sim_world_core)
-target_compile_options(bench_ompl_planner PRIVATE -Wall -Wextra)
 target_compile_definitions(bench_ompl_planner PRIVATE
   STRATA_WORLDS_DIR="${PROJECT_SOURCE_DIR}/datasets/worlds")

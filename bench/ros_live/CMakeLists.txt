@@ -5,6 +5,5 @@ if(TARGET strata_ros1 AND STRATA_ROS1_LIVE)
   target_include_directories(bench_ros_live PRIVATE ${PROJECT_SOURCE_DIR}/tests/plugins/ros1)
   target_compile_definitions(bench_ros_live PRIVATE STRATA_CLI="$<TARGET_FILE:strata>"
     STRATA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-  target_compile_options(bench_ros_live PRIVATE -Wall -Wextra)
   add_dependencies(bench_ros_live strata strata_ros1)
 endif()

@@ -12,7 +12,6 @@ if(TARGET strata_ros1_core AND TARGET strata_mcap_core AND TARGET strata_rawlog_
     STRATA_ROSBAG2RAWLOG="${STRATA_ROSBAG2RAWLOG}"
     STRATA_BENCH_GENERATED="${PROJECT_SOURCE_DIR}/datasets/worlds/generated"
     STRATA_SHARED_DATASETS="${PROJECT_SOURCE_DIR}/../shared/datasets")
-  target_compile_options(bench_rosbag PRIVATE -Wall -Wextra)
   add_dependencies(bench_rosbag strata strata_ros1 strata_mcap strata_rawlog_source
     strata_rawlog_writer)
 elseif(NOT STRATA_ROSBAG2RAWLOG)

@@ -6,4 +6,3 @@ target_link_libraries(bench_textured_model PRIVATE strata_textured_model_core st
 target_include_directories(bench_textured_model PRIVATE
   ${PROJECT_SOURCE_DIR}/tests/plugins/textured_model)
 target_compile_definitions(bench_textured_model PRIVATE STRATA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-target_compile_options(bench_textured_model PRIVATE -Wall -Wextra)

@@ -5,7 +5,6 @@ add_executable(bench_virtual_scans bench_virtual_scans.cpp
                ${PROJECT_SOURCE_DIR}/tests/plugins/virtual_scans/synthetic_scene.cpp)
 target_include_directories(bench_virtual_scans PRIVATE ${PROJECT_SOURCE_DIR}/tests/plugins/virtual_scans)
 target_link_libraries(bench_virtual_scans PRIVATE strata_virtual_scans_core strata_rawlog_source_core)
-target_compile_options(bench_virtual_scans PRIVATE -Wall -Wextra)
 # With the simulator built, also a scan of the simulated campus.
 if(TARGET strata_sim_world_core)
   target_link_libraries(bench_virtual_scans PRIVATE strata_sim_world_core)

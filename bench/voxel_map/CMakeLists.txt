@@ -10,5 +10,4 @@ if(TARGET strata_sim_world_core AND TARGET strata_voxel_map_core)
                         mrpt::maps)
   target_compile_definitions(bench_voxel_map PRIVATE
     STRATA_VM_OFFICE_WORLD="${PROJECT_SOURCE_DIR}/datasets/worlds/office.world")
-  target_compile_options(bench_voxel_map PRIVATE -Wall -Wextra)
 endif()

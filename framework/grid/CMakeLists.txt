@@ -17,7 +17,7 @@ target_include_directories(strata_grid
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(strata_grid PUBLIC strata::framework mrpt::maps mrpt::img
   PRIVATE mrpt::io mrpt::serialization)
-target_compile_options(strata_grid PRIVATE -Wall -Wextra -Wpedantic)
+strata_target_warnings(strata_grid PEDANTIC)
 
 install(TARGETS strata_grid EXPORT strataTargets
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}

@@ -19,7 +19,7 @@ target_include_directories(strata_rosmsg
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(strata_rosmsg PUBLIC strata::framework mrpt::maps mrpt::obs mrpt::poses
   PRIVATE BZip2::BZip2 PkgConfig::STRATA_LZ4 PkgConfig::STRATA_ZSTD)
-target_compile_options(strata_rosmsg PRIVATE -Wall -Wextra -Wpedantic)
+strata_target_warnings(strata_rosmsg PEDANTIC)
 
 install(TARGETS strata_rosmsg EXPORT strataTargets
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}

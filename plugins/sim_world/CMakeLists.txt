@@ -13,4 +13,4 @@ strata_add_plugin(sim_world SOURCES plugin.cpp LIBRARIES strata_sim_world_core)
 # Pictures of a world and of one observation of each sensor, for a person to check by eye.
 add_executable(sim_world_render render_tool.cpp)
 target_link_libraries(sim_world_render PRIVATE strata_sim_world_core)
-target_compile_options(sim_world_render PRIVATE -Wall -Wextra)
+strata_target_warnings(sim_world_render)

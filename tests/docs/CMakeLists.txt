@@ -4,7 +4,6 @@ strata_add_test(test_docs
   SOURCES docs_rules.cpp source_files.cpp test_docs_rules.cpp test_docs_tree.cpp
   LIBRARIES strata::framework
   LABELS unit)
-target_compile_options(test_docs PRIVATE -Wall -Wextra)
 # `ctest -L docs` runs it alone. A directory label: gtest_discover_tests flattens a second label
 # given in PROPERTIES into a property name.
 set_property(DIRECTORY PROPERTY LABELS docs)

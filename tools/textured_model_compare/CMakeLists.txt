@@ -8,4 +8,3 @@ endif()
 add_executable(textured_model_compare textured_model_compare.cpp)
 target_link_libraries(textured_model_compare PRIVATE strata_textured_model_core
                       strata_sim_world_core)
-target_compile_options(textured_model_compare PRIVATE -Wall -Wextra)

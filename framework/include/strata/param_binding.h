@@ -2,9 +2,10 @@
 /// Parameters declared once, bound to the member of a settings struct they fill.
 ///
 /// A `ParamBinding<T>` lists the keys of a parameter group, each with the member of `T` it
-/// fills, its unit, range and description. `declare()` writes the schema (the default of each key
-/// is the member's value in `T{}`, so the struct's initializer is the default's one home) and
-/// `read()` fills a `T` from validated `Params`:
+/// fills, its unit, range and description. `declare()` writes the schema and `read()` fills a `T`
+/// from validated `Params`. Defaults live in the settings struct, never in the binding or the
+/// schema text: the default of each key is the member's value in `T{}` (its initializer, or that
+/// of the member struct it belongs to), which `declare()` writes into the schema as text:
 ///
 /// ```cpp
 /// const strata::ParamBinding<CostParams>& costBinding() {

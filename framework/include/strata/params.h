@@ -4,7 +4,8 @@
 /// A plugin declares each parameter with its type, default, unit, range or choices, whether it is
 /// required, and a one-line description. The host validates a config section against the schema
 /// (strict parsing, ranges, choices, unknown keys with a did-you-mean) and hands the plugin a
-/// `Params` holding a value for every declared key. Defaults live in the schema and nowhere else.
+/// `Params` holding a value for every declared key. Plugins declare their keys through a
+/// `ParamBinding` (param_binding.h, which says where the defaults live).
 #pragma once
 
 #include <mrpt/poses/CPose2D.h>

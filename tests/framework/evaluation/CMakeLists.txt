@@ -1,3 +1,2 @@
 strata_add_test(test_evaluation SOURCES test_evaluation.cpp
                 LIBRARIES strata::framework LABELS unit SDK)
-target_compile_options(test_evaluation PRIVATE -Wall -Wextra)

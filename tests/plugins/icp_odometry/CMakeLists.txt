@@ -21,6 +21,5 @@ endif()
 
 foreach(t test_icp_odometry test_icp_odometry_rawlog test_icp_odometry_aces)
   if(TARGET ${t})
-    target_compile_options(${t} PRIVATE -Wall -Wextra)
   endif()
 endforeach()

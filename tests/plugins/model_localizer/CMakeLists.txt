@@ -3,7 +3,6 @@ strata_add_test(test_model_localizer
   SOURCES test_model_localizer.cpp ${PROJECT_SOURCE_DIR}/plugins/model_localizer/plugin.cpp
   LIBRARIES strata_model_localizer_core strata::framework
   LABELS unit)
-target_compile_options(test_model_localizer PRIVATE -Wall -Wextra)
 
 if(NOT TARGET strata_sim_world_core)
   message(STATUS "model_localizer office tests: plugins/sim_world is not built, tests left out")
@@ -17,7 +16,6 @@ strata_add_test(test_model_localizer_office
           ${PROJECT_SOURCE_DIR}/plugins/model_localizer/plugin.cpp
   LIBRARIES strata_model_localizer_core strata_sim_world_core strata::framework
   LABELS integration SYSTEM_CASES OfficeTable1.*)
-target_compile_options(test_model_localizer_office PRIVATE -Wall -Wextra)
 
 # Frames of the generated office test rawlog (ctest fixture generated_rawlogs), read by the
 # rawlog_source core as the host reads them.
@@ -29,5 +27,4 @@ if(TARGET strata_rawlog_source_core)
               strata::framework
     LABELS system
     PROPERTIES FIXTURES_REQUIRED generated_rawlogs)
-  target_compile_options(test_model_localizer_rawlog PRIVATE -Wall -Wextra)
 endif()

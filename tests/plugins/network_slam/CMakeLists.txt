@@ -8,7 +8,6 @@ strata_add_test(test_network_slam
                NetworkSlamPlugin.WideSearchClosesALoopTheLocalMatcherMisses
                NetworkSlamPlugin.WideSearchClosesNoFalseLoopInARepeatingCorridor
                NetworkSlamPlugin.MrptGraphSlamSolverClosesTheRingToo)
-target_compile_options(test_network_slam PRIVATE -Wall -Wextra)
 
 # On ../shared/datasets/radish/aces.clf.bz2 + aces.relations (skipped when absent); needs the
 # CARMEN reader of plugins/carmen_source. The whole log (7,374 scans, about a minute) with a CPU
@@ -18,7 +17,6 @@ if(TARGET strata_carmen_source_core)
     SOURCES test_network_slam_aces.cpp ${PROJECT_SOURCE_DIR}/plugins/network_slam/plugin.cpp
     LIBRARIES strata_network_slam_core strata_carmen_source_core strata::framework
     LABELS system)
-  target_compile_options(test_network_slam_aces PRIVATE -Wall -Wextra)
 endif()
 
 # The wide-basin loop closure (correlative search, ridge closures) on the simulated ring.
@@ -26,4 +24,3 @@ strata_add_test(test_network_slam_wide
   SOURCES test_network_slam_wide.cpp ${PROJECT_SOURCE_DIR}/plugins/network_slam/plugin.cpp
   LIBRARIES strata_network_slam_core strata::framework
   LABELS unit)
-target_compile_options(test_network_slam_wide PRIVATE -Wall -Wextra)

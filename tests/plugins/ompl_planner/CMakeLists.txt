@@ -8,7 +8,6 @@ if(TARGET strata_grid_astar_core)
     SOURCES test_ompl_planner.cpp ${PROJECT_SOURCE_DIR}/plugins/ompl_planner/plugin.cpp
     LIBRARIES strata_ompl_planner_core strata_grid_astar_core strata::framework
     LABELS unit)
-  target_compile_options(test_ompl_planner PRIVATE -Wall -Wextra)
 endif()
 
 # The plugin library as the host loads it (manifest, schema, factory), planning on a product.

@@ -10,4 +10,3 @@ strata_add_test(test_rawlog_writer
   LABELS integration)
 target_include_directories(test_rawlog_writer PRIVATE
   ${PROJECT_SOURCE_DIR}/tests/plugins/rawlog_source ${PROJECT_SOURCE_DIR}/tests/plugins/carmen_source)
-target_compile_options(test_rawlog_writer PRIVATE -Wall -Wextra)

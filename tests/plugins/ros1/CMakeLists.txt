@@ -26,7 +26,7 @@ if(STRATA_ROS1_LIVE AND TARGET strata_rawlog_source_core)
     ${STRATA_ROS_MSGS_INCLUDE_DIR} ${STRATA_STD_MSGS_INCLUDE_DIR})
   target_link_libraries(live_checker PRIVATE ${STRATA_ROSCPP_LIBRARY}
     ${STRATA_ROSCPP_SERIALIZATION_LIBRARY} ${STRATA_ROSCONSOLE_LIBRARY} ${STRATA_ROSTIME_LIBRARY})
-  target_compile_options(live_checker PRIVATE -Wall -Wextra)
+  strata_target_warnings(live_checker)
   strata_add_test(test_live_pipelines SOURCES test_live_pipelines.cpp
     LIBRARIES strata_ros1_core strata_rawlog_source_core LABELS integration
     PROPERTIES FIXTURES_REQUIRED generated_rawlogs TIMEOUT 300)

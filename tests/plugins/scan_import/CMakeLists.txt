@@ -9,7 +9,6 @@ strata_add_test(test_scan_import
           ${PROJECT_SOURCE_DIR}/plugins/scan_import/plugin.cpp
   LIBRARIES strata_scan_import_core strata::framework ZLIB::ZLIB BZip2::BZip2
   LABELS unit)
-target_compile_options(test_scan_import PRIVATE -Wall -Wextra)
 
 # On the real scans of ../shared/datasets (3dtk_uos, octomap); skipped when absent. Writes the
 # preview PNGs into <build>/scan_import_previews.
@@ -17,4 +16,3 @@ strata_add_test(test_scan_import_data
   SOURCES test_scan_import_data.cpp ${PROJECT_SOURCE_DIR}/plugins/scan_import/plugin.cpp
   LIBRARIES strata_scan_import_core strata::framework
   LABELS integration SYSTEM_CASES RealUosScans.Hannover1RawScansFromTheEstimatedModel)
-target_compile_options(test_scan_import_data PRIVATE -Wall -Wextra)
