@@ -17,15 +17,20 @@ std::string formatParamFloat(float value) {
   return s.str();
 }
 
+namespace {
+// A pose component as the INI writes it: -0 (a pitch MRPT derives from an identity rotation) is 0.
+std::string poseNumber(double v) { return formatNumber(v == 0 ? 0.0 : v); }
+}  // namespace
+
 std::string formatParamPose(const mrpt::poses::CPose2D& pose) {
-  return formatNumber(pose.x()) + " " + formatNumber(pose.y()) + " " +
-         formatNumber(mrpt::RAD2DEG(pose.phi()));
+  return poseNumber(pose.x()) + " " + poseNumber(pose.y()) + " " +
+         poseNumber(mrpt::RAD2DEG(pose.phi()));
 }
 
 std::string formatParamPose(const mrpt::poses::CPose3D& pose) {
-  return formatNumber(pose.x()) + " " + formatNumber(pose.y()) + " " + formatNumber(pose.z()) +
-         " " + formatNumber(mrpt::RAD2DEG(pose.yaw())) + " " +
-         formatNumber(mrpt::RAD2DEG(pose.pitch())) + " " + formatNumber(mrpt::RAD2DEG(pose.roll()));
+  return poseNumber(pose.x()) + " " + poseNumber(pose.y()) + " " + poseNumber(pose.z()) + " " +
+         poseNumber(mrpt::RAD2DEG(pose.yaw())) + " " + poseNumber(mrpt::RAD2DEG(pose.pitch())) +
+         " " + poseNumber(mrpt::RAD2DEG(pose.roll()));
 }
 
 double degreesToRadians(double degrees) { return mrpt::DEG2RAD(degrees); }

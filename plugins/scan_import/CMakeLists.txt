@@ -13,4 +13,4 @@ strata_add_core(scan_import
             opencv_core opencv_imgproc opencv_imgcodecs)
 target_include_directories(strata_scan_import_core PRIVATE ${OpenCV_INCLUDE_DIRS})
 
-strata_add_plugin(scan_import SOURCES plugin.cpp LIBRARIES strata_scan_import_core)
+strata_add_plugin(scan_import SOURCES plugin.cpp source_params.cpp LIBRARIES strata_scan_import_core)

@@ -26,13 +26,6 @@ const char* cloudFormatName(CloudFormat f) {
   return "xyz";
 }
 
-std::optional<CloudFormat> parseCloudFormat(const std::string& text) {
-  if (text == "xyz") return CloudFormat::Xyz;
-  if (text == "pcd") return CloudFormat::Pcd;
-  if (text == "ply") return CloudFormat::Ply;
-  return std::nullopt;
-}
-
 namespace {
 
 std::string lower(std::string s) {

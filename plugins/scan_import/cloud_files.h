@@ -21,6 +21,4 @@ std::vector<std::string> expandCloudInput(const std::string& input);
 /// a PCD header keyword), else xyz text.
 CloudFormat detectCloudFormat(const std::string& path);
 
-std::optional<CloudFormat> parseCloudFormat(const std::string& text);  ///< xyz|pcd|ply
-
 }  // namespace strata::scan_import

@@ -30,13 +30,6 @@ const char* unitName(LengthUnit u) {
   return "m";
 }
 
-std::optional<LengthUnit> parseLengthUnit(const std::string& text) {
-  if (text == "m") return LengthUnit::Metre;
-  if (text == "cm") return LengthUnit::Centimetre;
-  if (text == "mm") return LengthUnit::Millimetre;
-  return std::nullopt;
-}
-
 const char* axesName(Axes a) {
   switch (a) {
     case Axes::Mrpt:
@@ -47,13 +40,6 @@ const char* axesName(Axes a) {
       return "optical";
   }
   return "mrpt";
-}
-
-std::optional<Axes> parseAxes(const std::string& text) {
-  if (text == "mrpt") return Axes::Mrpt;
-  if (text == "3dtk") return Axes::Tdtk;
-  if (text == "optical") return Axes::Optical;
-  return std::nullopt;
 }
 
 mrpt::math::TPoint3D toMrpt(Axes axes, double x, double y, double z, double s) {

@@ -35,7 +35,6 @@ namespace strata::scan_import {
 enum class LengthUnit { Metre, Centimetre, Millimetre };
 double metresPer(LengthUnit u);
 const char* unitName(LengthUnit u);  ///< "m", "cm", "mm"
-std::optional<LengthUnit> parseLengthUnit(const std::string& text);
 
 /// Axis convention of the coordinates in a file.
 enum class Axes {
@@ -44,7 +43,6 @@ enum class Axes {
   Optical,  ///< right-handed, x right, y down, z forward (camera optical frames, RGB-D PCDs)
 };
 const char* axesName(Axes a);  ///< "mrpt", "3dtk", "optical"
-std::optional<Axes> parseAxes(const std::string& text);
 
 /// A point of a file, in file units and axes, converted to MRPT axes in metres.
 mrpt::math::TPoint3D toMrpt(Axes axes, double x, double y, double z, double metresPerUnit);

@@ -6,15 +6,6 @@
 
 namespace strata::scan_import {
 
-std::optional<Organisation> parseOrganisation(const std::string& text) {
-  if (text == "none") return Organisation::None;
-  if (text == "file") return Organisation::File;
-  if (text == "auto") return Organisation::Auto;
-  if (text == "profiles") return Organisation::Profiles;
-  if (text == "grid") return Organisation::Grid;
-  return std::nullopt;
-}
-
 RangeImage imageFromFileOrganisation(const ScanData& scan, const std::vector<ReturnKind>& kinds) {
   RangeImage image;
   image.resize(scan.height, scan.width, scan.points.size());

@@ -20,8 +20,6 @@ enum class Organisation {
   Profiles,  ///< profiles or a DataError saying why they were not found
   Grid,      ///< always the angular grid
 };
-std::optional<Organisation> parseOrganisation(
-    const std::string& text);  ///< none|file|auto|profiles|grid
 
 struct OrganiseResult {
   std::optional<RangeImage> image;

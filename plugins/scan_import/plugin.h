@@ -103,7 +103,6 @@ class PointCloudSourcePlugin : public Source {
  private:
   std::unique_ptr<CloudSequence> seq_;
   ScanFrameBuilder builder_;
-  bool nodePoseIsGroundTruth_ = false;
   std::size_t nodes_ = 0;
   std::optional<std::size_t> sizeHint_;
 };

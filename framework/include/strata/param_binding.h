@@ -67,6 +67,12 @@ double radiansToDegrees(double radians);
 [[noreturn]] void throwNarrowingError(const Params& params, const std::string& key, long long value,
                                       long double lowest, long double highest);
 
+/// The member types a choice fills: an enum, an integer or bool, or an std::optional of one.
+template <class V>
+struct isChoiceValue : std::bool_constant<std::is_enum_v<V> || std::is_integral_v<V>> {};
+template <class V>
+struct isChoiceValue<std::optional<V>> : isChoiceValue<V> {};
+
 /// True when `value` lies within the range of `Int` (signed or unsigned, any width).
 template <class Int>
 bool fitsIn(long long value) {
@@ -222,11 +228,13 @@ class ParamBinding {
   }
 
   /// A choice filling an enum (or integer, or bool) member through `table` (names in
-  /// documentation order), e.g. {{"16", 16}, {"32", 32}} for a size from a fixed set.
+  /// documentation order), e.g. {{"16", 16}, {"32", 32}} for a size from a fixed set. An
+  /// std::optional of one takes a name for "none" too: {{"auto", std::nullopt}, {"pcd", Pcd}}.
   template <class Enum>
   ParamBinding& choice(const std::string& key, Enum T::*member, Choices<Enum> table) {
-    static_assert(std::is_enum_v<Enum> || std::is_integral_v<Enum>,
-                  "choice() binds an enum, integer or bool member through its table");
+    static_assert(detail::isChoiceValue<Enum>::value,
+                  "choice() binds an enum, integer or bool member (or an std::optional of one) "
+                  "through its table");
     auto names = std::make_shared<const Choices<Enum>>(std::move(table));
     add(
         key, ParamType::Choice,

@@ -6,6 +6,7 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <optional>
 
 using namespace strata;
 
@@ -328,4 +329,32 @@ TEST(ParamBinding, RealAtBindsOneElementOfAnArray) {
   EXPECT_EQ(r.bounds[1], 0.9);
   EXPECT_EQ(r.limits[0], 1.2);
   EXPECT_EQ(r.limits[1], 2.0);
+}
+
+namespace {
+struct Format {
+  std::optional<Policy> policy;  ///< nullopt: decided per file ("auto")
+};
+}  // namespace
+
+TEST(ParamBinding, AChoiceOfAnOptionalNamesItsEmptyValueToo) {
+  const auto b = ParamBinding<Format>().choice(
+      "policy", &Format::policy,
+      {{"auto", std::nullopt}, {"lethal", Policy::Lethal}, {"free", Policy::Free}});
+  ParamSchema s;
+  b.declare(s);
+  EXPECT_EQ(*s.find("policy")->defaultValue, "auto");
+  EXPECT_EQ(s.find("policy")->choices, (std::vector<std::string>{"auto", "lethal", "free"}));
+  EXPECT_FALSE(b.read(resolveParams(s, {}, "sec", "cfg.ini", "")).policy.has_value());
+  EXPECT_EQ(b.read(resolveParams(s, {{"policy", "free"}}, "sec", "cfg.ini", "")).policy,
+            Policy::Free);
+}
+
+TEST(ParamBinding, AnIdentityPoseDefaultIsWrittenWithoutNegativeZeros) {
+  struct Mount {
+    mrpt::poses::CPose3D pose;  // MRPT derives a pitch of -0 from the identity rotation
+  };
+  ParamSchema s;
+  ParamBinding<Mount>().pose3d("pose", &Mount::pose).declare(s);
+  EXPECT_EQ(*s.find("pose")->defaultValue, "0 0 0 0 0 0");
 }

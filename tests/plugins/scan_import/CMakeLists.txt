@@ -7,6 +7,7 @@ strata_add_test(test_scan_import
           test_scanner_model.cpp
           test_plugins.cpp
           ${PROJECT_SOURCE_DIR}/plugins/scan_import/plugin.cpp
+          ${PROJECT_SOURCE_DIR}/plugins/scan_import/source_params.cpp
   LIBRARIES strata_scan_import_core strata::framework ZLIB::ZLIB BZip2::BZip2
   LABELS unit)
 
@@ -14,5 +15,6 @@ strata_add_test(test_scan_import
 # preview PNGs into <build>/scan_import_previews.
 strata_add_test(test_scan_import_data
   SOURCES test_scan_import_data.cpp ${PROJECT_SOURCE_DIR}/plugins/scan_import/plugin.cpp
+          ${PROJECT_SOURCE_DIR}/plugins/scan_import/source_params.cpp
   LIBRARIES strata_scan_import_core strata::framework
   LABELS integration SYSTEM_CASES RealUosScans.Hannover1RawScansFromTheEstimatedModel)

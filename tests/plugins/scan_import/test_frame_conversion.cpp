@@ -151,7 +151,6 @@ TEST(TdtkFrameConversion, FramesMatrixMustBeARotation) {
 TEST(TdtkFrameConversion, UnitsAndNames) {
   EXPECT_DOUBLE_EQ(metresPer(LengthUnit::Centimetre), 0.01);
   EXPECT_DOUBLE_EQ(metresPer(LengthUnit::Millimetre), 0.001);
-  EXPECT_EQ(parseLengthUnit("cm"), LengthUnit::Centimetre);
-  EXPECT_FALSE(parseLengthUnit("inch").has_value());
-  EXPECT_EQ(parseAxes("3dtk"), Axes::Tdtk);
+  EXPECT_STREQ(unitName(LengthUnit::Centimetre), "cm");
+  EXPECT_STREQ(axesName(Axes::Tdtk), "3dtk");
 }
