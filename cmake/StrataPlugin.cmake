@@ -29,6 +29,20 @@ function(strata_target_warnings target)
   endif()
 endfunction()
 
+# strata_directory_warnings(<dir>)
+#
+# strata_target_warnings() on every executable and library that folder <dir> defines (the
+# benchmarks' and tools' folders).
+function(strata_directory_warnings dir)
+  get_property(targets DIRECTORY ${dir} PROPERTY BUILDSYSTEM_TARGETS)
+  foreach(target IN LISTS targets)
+    get_target_property(type ${target} TYPE)
+    if(type MATCHES "EXECUTABLE|LIBRARY")
+      strata_target_warnings(${target})
+    endif()
+  endforeach()
+endfunction()
+
 # strata_add_plugin(<name> SOURCES <files...> [LIBRARIES <targets...>])
 #
 # Builds plugin library `libstrata_<name>.so` against strata::framework into the folder the

@@ -83,7 +83,9 @@ class Interrupts : public ::testing::Test {
       const std::size_t n = std::count(line.begin(), line.end(), ',');
       if (lines == 0) fields = n;
       EXPECT_EQ(n, fields) << "line " << lines << ": " << line;
-      if (lines > 0) EXPECT_EQ(line.substr(0, line.find(',')), std::to_string(lines - 1));
+      if (lines > 0) {
+        EXPECT_EQ(line.substr(0, line.find(',')), std::to_string(lines - 1));
+      }
       ++lines;
     }
     EXPECT_TRUE(csv.eof());

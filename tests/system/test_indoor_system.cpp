@@ -137,8 +137,9 @@ void checkTable1(const nlohmann::json& report) {
                             std::to_string(row.kept) + "_success_rate_pct";
     ASSERT_TRUE(report.contains(key)) << key;
     EXPECT_GT(report.at(key).get<double>(), row.paper) << key << " (the paper's rate)";
-    if (row.candidates == 100 && row.kept == 20)
+    if (row.candidates == 100 && row.kept == 20) {
       EXPECT_GE(report.at(key).get<double>(), 95.0) << key << " (the issue's goal)";
+    }
   }
 }
 

@@ -339,7 +339,9 @@ TEST(RecordingReader, SettledFramesComeAtOnceAndAreTheBatchFrames) {
     // Frame k is complete once the odometry and truth of its stamp are read, long before the
     // next scan (the batch rule waits for it and half a second more).
     const std::size_t k = frames.size();
-    if (k + 1 < scanAt.size()) EXPECT_LE(source->read(), scanAt[k] + 3) << k;
+    if (k + 1 < scanAt.size()) {
+      EXPECT_LE(source->read(), scanAt[k] + 3) << k;
+    }
     frames.push_back(f), f = Frame();
   }
   ASSERT_EQ(frames.size(), 21u);

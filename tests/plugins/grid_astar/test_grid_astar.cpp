@@ -290,7 +290,9 @@ TEST(Planner, AStarCostEqualsBruteForceDijkstraOnRandomGrids) {
       const int dx = bx - ax, dy = by - ay;
       ASSERT_TRUE(std::abs(dx) <= 1 && std::abs(dy) <= 1 && (dx || dy));
       ASSERT_FALSE(g.blocked(bx, by));
-      if (dx && dy) ASSERT_FALSE(g.blocked(ax + dx, ay) || g.blocked(ax, ay + dy));
+      if (dx && dy) {
+        ASSERT_FALSE(g.blocked(ax + dx, ay) || g.blocked(ax, ay + dy));
+      }
       sum +=
           (dx && dy ? kSqrt2 : 1.0) * 0.5 * (double(g.costFactor(ax, ay)) + g.costFactor(bx, by));
     }

@@ -49,7 +49,9 @@ TEST(LayeredContoursOffice, FinalControlPointsLieOnTheTrueBoundaryOfTheirLayer) 
     EXPECT_LT(fin, 0.10) << "layer " << l;
     // Where the initial segments are off (layers 2 and 3: they follow the desks' edges of
     // layer 1), the refinement must bring them closer.
-    if (init > 0.10) EXPECT_LT(fin, init / 2) << "layer " << l;
+    if (init > 0.10) {
+      EXPECT_LT(fin, init / 2) << "layer " << l;
+    }
   }
   EXPECT_LT(sumFinal, sumInit / 2);
   EXPECT_GT(n, 40u);

@@ -126,7 +126,9 @@ TEST(RosbagReal, ObstacleDetectorTwoLaserBag) {
     EXPECT_NEAR(rear->aperture, 4.448, 2e-3);
     EXPECT_NEAR(rear->sensorPose.yaw(), -0.132, 2e-3);
     EXPECT_EQ(rear->maxRange, 5.6f);
-    if (i > 0) EXPECT_GT(frames[i].timestamp, frames[i - 1].timestamp);
+    if (i > 0) {
+      EXPECT_GT(frames[i].timestamp, frames[i - 1].timestamp);
+    }
     for (const auto& o : frames[i].observations) front += o->sensorLabel == "front_scan";
   }
   EXPECT_EQ(front, 331u);  // every front scan joined a frame

@@ -306,8 +306,12 @@ TEST(Occupancy, BoxVolumeMatchesAnalytic) {
       for (int x = 0; x < gr.nx; ++x) {
         const Aabb b = gr.voxelBox(x, y, z);
         const double d = signedDistance(rot.primitives[0], b.center());
-        if (d < 0) ASSERT_EQ(gr.at(x, y, z), kFurniture);
-        if (d > 0.5 * std::sqrt(3.0) * v + 1e-9) ASSERT_EQ(gr.at(x, y, z), kNone);
+        if (d < 0) {
+          ASSERT_EQ(gr.at(x, y, z), kFurniture);
+        }
+        if (d > 0.5 * std::sqrt(3.0) * v + 1e-9) {
+          ASSERT_EQ(gr.at(x, y, z), kNone);
+        }
       }
 }
 

@@ -69,7 +69,9 @@ TEST(StereoMatching, SgbmRecoversTheTrueDisparityOnTheOffice) {
   for (const auto& [cls, c] : perClass) {
     interior += c.first;
     interiorGood += c.second;
-    if (c.first > 2000) EXPECT_GT(static_cast<double>(c.second) / c.first, 0.75) << className(cls);
+    if (c.first > 2000) {
+      EXPECT_GT(static_cast<double>(c.second) / c.first, 0.75) << className(cls);
+    }
   }
   EXPECT_GT(static_cast<double>(interiorGood) / interior, 0.9);
 }

@@ -347,7 +347,9 @@ TEST(TexturedModelFiles, SegmentsObjAndMtlRoundTrip) {
     EXPECT_EQ(b.sourceFrame, a.sourceFrame);
     EXPECT_EQ(b.mappedAreaPx, a.mappedAreaPx);
     ASSERT_EQ(back.textures[i].empty(), m.textures[i].empty());
-    if (!m.textures[i].empty()) EXPECT_EQ(cv::norm(back.textures[i], m.textures[i]), 0.0);
+    if (!m.textures[i].empty()) {
+      EXPECT_EQ(cv::norm(back.textures[i], m.textures[i]), 0.0);
+    }
   }
   // OBJ: the contract's vertex order and texture coordinates.
   const auto objects = txm::parseObj(obj, "model.obj");

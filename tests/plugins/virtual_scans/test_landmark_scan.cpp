@@ -120,10 +120,12 @@ TEST(LandmarkScan, BikesAreNotLandmarks) {
   std::size_t bikePoints = 0;
   for (std::size_t k = 0; k < r.image.size(); ++k) bikePoints += r.labels[k] == synth::kBike;
   ASSERT_GT(bikePoints, 150u);
-  for (std::size_t i = 0; i < r.image.cols; ++i)
-    if (r.result.landmarks.has(i))
+  for (std::size_t i = 0; i < r.image.cols; ++i) {
+    if (r.result.landmarks.has(i)) {
       EXPECT_EQ(r.labels[static_cast<std::size_t>(r.result.landmarks.pixel[i])], synth::kWall)
           << "column " << i;
+    }
+  }
 }
 
 // Step 4 on a hand-made scan: a lone point goes, so does every second point of a dense run.
