@@ -33,6 +33,19 @@ std::string formatParamPose(const mrpt::poses::CPose3D& pose) {
          " " + poseNumber(mrpt::RAD2DEG(pose.roll()));
 }
 
+std::optional<std::string> canonicalPose2D(const std::string& text) {
+  const auto v = parse::reals(text, 3);
+  if (!v) return std::nullopt;
+  return formatParamPose(mrpt::poses::CPose2D((*v)[0], (*v)[1], mrpt::DEG2RAD((*v)[2])));
+}
+
+std::optional<std::string> canonicalPose3D(const std::string& text) {
+  const auto v = parse::reals(text, 6);
+  if (!v) return std::nullopt;
+  return formatParamPose(mrpt::poses::CPose3D((*v)[0], (*v)[1], (*v)[2], mrpt::DEG2RAD((*v)[3]),
+                                              mrpt::DEG2RAD((*v)[4]), mrpt::DEG2RAD((*v)[5])));
+}
+
 double degreesToRadians(double degrees) { return mrpt::DEG2RAD(degrees); }
 double radiansToDegrees(double radians) { return mrpt::RAD2DEG(radians); }
 

@@ -8,7 +8,7 @@ strata_add_core(sim_world
           robot_simulator.cpp render.cpp
   LIBRARIES strata::framework mrpt::maps mrpt::obs mrpt::poses mrpt::img)
 
-strata_add_plugin(sim_world SOURCES plugin.cpp LIBRARIES strata_sim_world_core)
+strata_add_plugin(sim_world SOURCES plugin.cpp sim_params.cpp LIBRARIES strata_sim_world_core)
 
 # Pictures of a world and of one observation of each sensor, for a person to check by eye.
 add_executable(sim_world_render render_tool.cpp)

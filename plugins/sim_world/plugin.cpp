@@ -2,6 +2,7 @@
 
 #include "random.h"
 #include "render.h"
+#include "sim_params.h"
 #include "world_parser.h"
 
 #include <strata/errors.h>
@@ -15,168 +16,28 @@ namespace strata::sim_world {
 
 namespace {
 
-void checkLabel(const Params& p, const std::string& key, const Context& ctx) {
-  const std::string& v = p.getString(key);
+void checkLabel(const std::string& v, const std::string& section, const std::string& key,
+                const Context& ctx) {
   if (v.empty() || v.find_first_of(" \t,;#") != std::string::npos)
-    throw ConfigError(ctx.configFile, p.instance(), key,
+    throw ConfigError(ctx.configFile, section, key,
                       "a sensor label must be a non-empty word without spaces, got '" + v + "'");
 }
 
 }  // namespace
 
-void SimSourceBase::addCommonParams(ParamSchema& s) {
-  const SimulationOptions so;
-  s.required("world", ParamType::Path).describe("world file (.world, see docs/world-format.md)");
-  s.string("route", so.route).describe("route of the world the robot drives");
-  s.integer("seed", 0).min(0).describe(
-      "noise seed, combined with the run's [pipeline] seed (same seeds: identical data)");
-  s.real("speed", so.speed)
-      .unitIs("m/s")
-      .range(0.01, 20)
-      .describe("driving speed along the route: sets the timestamps");
-  s.real("dwell", so.dwell)
-      .unitIs("s")
-      .range(0, 3600)
-      .describe("time spent at each acquisition position (e.g. 4.8 s for a 3D scan, urban paper)");
-  s.real("start_time", so.startTime)
-      .unitIs("s")
-      .min(0)
-      .describe("timestamp of the first position (seconds since the UNIX epoch)");
-  s.integer("first_position", 0).min(0).describe("first route position produced (0-based)");
-  s.integer("last_position", -1)
-      .min(-1)
-      .describe("last route position produced, inclusive (-1: to the end)");
-  s.boolean("odometry", true)
-      .describe("log odometry (CActionRobotMovement2D and the frame's odometry increment)");
-  s.real("odo_scale_error", 0.01)
-      .range(-0.5, 0.5)
-      .describe("systematic: measured distance = true * (1 + this)");
-  s.real("odo_turn_scale_error", 0.02)
-      .range(-0.5, 0.5)
-      .describe("systematic: measured turn = true * (1 + this) (wheel-base error)");
-  s.real("odo_heading_bias", 0.2)
-      .unitIs("deg/m")
-      .range(-30, 30)
-      .describe("systematic heading drift per metre travelled (unequal wheel radii)");
-  s.real("odo_sigma_xy", 0.01)
-      .unitIs("m/sqrt(m)")
-      .range(0, 1)
-      .describe("random translation error per axis, grows with the square root of the distance");
-  s.real("odo_sigma_heading", 0.2)
-      .unitIs("deg/sqrt(m)")
-      .range(0, 30)
-      .describe("random heading error, grows with the square root of the distance");
-  s.real("odo_sigma_turn", 0.01)
-      .range(0, 1)
-      .describe("random heading error as a fraction of the angle turned");
-  s.boolean("ground_truth", true)
-      .describe("log the true pose (CObservationRobotPose and the frame's ground truth)");
-  s.string("ground_truth_label", "GROUND_TRUTH").describe("sensor label of the true pose");
-  s.boolean("pictures", false)
-      .describe(
-          "save(): also write PNGs of the world from above and of the first frame's observations");
-}
-
-void SimSourceBase::addLrfParams(ParamSchema& s) {
-  const LrfConfig c;
-  s.string("lrf_label", c.label).describe("sensor label of the 2D laser range finder");
-  s.real("lrf_fov", c.fovDeg).unitIs("deg").range(1, 360).describe("field of view");
-  s.integer("lrf_beams", static_cast<long long>(c.beams))
-      .range(2, 100000)
-      .describe("number of beams");
-  s.real("lrf_max_range", c.maxRange).unitIs("m").range(0.1, 1000).describe("maximum range");
-  s.real("lrf_min_range", c.minRange).unitIs("m").range(0, 100).describe("minimum range");
-  s.real("lrf_range_sigma", c.rangeSigma)
-      .unitIs("m")
-      .range(0, 10)
-      .describe("Gaussian range noise (standard deviation)");
-  s.pose3d("lrf_pose", "0.20 0 0.35 0 0 0")
-      .describe(
-          "sensor pose on the robot (x y z yaw pitch roll); 35 cm above the floor in the indoor "
-          "paper");
-}
-
-void SimSourceBase::addRotatingParams(ParamSchema& s) {
-  const RotatingLaserConfig c;
-  s.string("rot_label", c.label).describe("sensor label of the rotating 2D laser (3D scans)");
-  s.real("rot_azimuth_step", c.azimuthStepDeg)
-      .unitIs("deg")
-      .range(0.05, 45)
-      .describe("horizontal resolution: angle between vertical raw scans (urban paper: 1.0)");
-  s.real("rot_elevation_step", c.elevationStepDeg)
-      .unitIs("deg")
-      .range(0.05, 45)
-      .describe("vertical resolution within a raw scan (urban paper: 0.5)");
-  s.real("rot_elevation_min", c.elevationMinDeg)
-      .unitIs("deg")
-      .range(-90, 90)
-      .describe("lowest beam elevation (urban paper: 90 deg opening)");
-  s.real("rot_elevation_max", c.elevationMaxDeg)
-      .unitIs("deg")
-      .range(-90, 90)
-      .describe("highest beam elevation");
-  s.real("rot_max_range", c.maxRange).unitIs("m").range(0.1, 1000).describe("maximum range");
-  s.real("rot_min_range", c.minRange).unitIs("m").range(0, 100).describe("minimum range");
-  s.real("rot_range_sigma", c.rangeSigma)
-      .unitIs("m")
-      .range(0, 10)
-      .describe("Gaussian range noise (SICK LMS 291: 0.01)");
-  s.real("rot_range_units", c.rangeUnits)
-      .unitIs("m")
-      .range(1e-4, 0.1)
-      .describe("metres per unit of the 16-bit range image (max range <= 65535 units)");
-  s.pose3d("rot_pose", "0 0 1.10 0 0 0").describe("sensor pose on the robot");
-  s.boolean("rot_store_points", c.storePoints)
-      .describe("also store the 3D points (points3D_*) beside the range image");
-}
-
-void SimSourceBase::addStereoParams(ParamSchema& s) {
-  const OmniStereoConfig c;
-  s.string("stereo_label", c.label).describe("sensor label of the omnidirectional stereo pair");
-  s.integer("stereo_width", c.rig.camera.width)
-      .range(16, 8192)
-      .describe("panorama width (indoor paper: 720)");
-  s.integer("stereo_height", c.rig.camera.height)
-      .range(8, 4096)
-      .describe("panorama height (indoor paper: 100)");
-  s.real("stereo_vfov", c.rig.camera.vfovDeg)
-      .unitIs("deg")
-      .range(5, 170)
-      .describe("vertical field of view of each panorama, symmetric about the horizon");
-  s.real("stereo_baseline", c.rig.baseline)
-      .unitIs("m")
-      .range(0.01, 5)
-      .describe("vertical distance between the two cameras");
-  s.real("stereo_mount_height", c.rig.height)
-      .unitIs("m")
-      .range(0, 10)
-      .describe("height of the lower camera above the floor");
-  s.real("stereo_pixel_noise", c.pixelNoiseSigma)
-      .range(0, 100)
-      .describe("Gaussian pixel noise per channel (grey levels, 0-255)");
-  s.real("stereo_max_range", c.maxRange)
-      .unitIs("m")
-      .range(0.1, 1000)
-      .describe("rays beyond this see the background");
-}
-
 void SimSourceBase::configure(const Params& p) {
   const Context& ctx = context();
   const std::string& section = p.instance();
-  worldPath_ = p.getPath("world");
+  SimSettings set = binding().read(p);
+  worldPath_ = set.world;
   std::error_code ec;
   if (!std::filesystem::exists(worldPath_, ec))
     throw ConfigError(ctx.configFile, section, "world", "no such file: " + worldPath_);
   World world = loadWorld(worldPath_);  // DataError naming file, line and field
 
-  SimulationOptions so;
-  so.route = p.getString("route");
-  so.speed = p.getReal("speed");
-  so.dwell = p.getReal("dwell");
-  so.startTime = p.getReal("start_time");
-  so.seed = mixSeed(ctx.seed, static_cast<std::uint64_t>(p.getInt("seed")));
-  so.first = static_cast<std::size_t>(p.getInt("first_position"));
-  if (const long long last = p.getInt("last_position"); last >= 0) {
+  SimulationOptions& so = set.simulation;
+  so.seed = mixSeed(ctx.seed, so.seed);
+  if (const long long last = set.lastPosition; last >= 0) {
     if (static_cast<std::size_t>(last) < so.first)
       throw ConfigError(
           ctx.configFile, section, "last_position",
@@ -191,52 +52,27 @@ void SimSourceBase::configure(const Params& p) {
                           (names.empty() ? " (it has none)" : " (routes: " + names + ")"));
   }
 
-  SensorSuite suite;
-  suite.odometry = p.getBool("odometry");
-  suite.odometryErrors.scaleError = p.getReal("odo_scale_error");
-  suite.odometryErrors.turnScaleError = p.getReal("odo_turn_scale_error");
-  suite.odometryErrors.headingBiasDegPerM = p.getReal("odo_heading_bias");
-  suite.odometryErrors.sigmaTranslation = p.getReal("odo_sigma_xy");
-  suite.odometryErrors.sigmaHeadingDegPerSqrtM = p.getReal("odo_sigma_heading");
-  suite.odometryErrors.sigmaTurnFraction = p.getReal("odo_sigma_turn");
-  suite.groundTruth = p.getBool("ground_truth");
-  checkLabel(p, "ground_truth_label", ctx);
-  suite.groundTruthLabel = p.getString("ground_truth_label");
+  SensorSuite& suite = set.sensors;
+  checkLabel(suite.groundTruthLabel, section, "ground_truth_label", ctx);
 
-  const unsigned sensors = selectedSensors(p);
+  const unsigned sensors = selectedSensors(set.sensorNames, section);
   std::vector<std::pair<std::string, std::string>> labels;  // (label, key)
   if (sensors & kLrf) {
-    checkLabel(p, "lrf_label", ctx);
-    LrfConfig c;
-    c.label = p.getString("lrf_label");
-    c.fovDeg = p.getReal("lrf_fov");
-    c.beams = static_cast<std::size_t>(p.getInt("lrf_beams"));
-    c.maxRange = p.getReal("lrf_max_range");
-    c.minRange = p.getReal("lrf_min_range");
+    const LrfConfig& c = set.lrf;
+    checkLabel(c.label, section, "lrf_label", ctx);
     if (c.minRange >= c.maxRange)
       throw ConfigError(ctx.configFile, section, "lrf_min_range", "must be below lrf_max_range");
-    c.rangeSigma = p.getReal("lrf_range_sigma");
-    c.sensorPose = p.getPose3D("lrf_pose");
     labels.emplace_back(c.label, "lrf_label");
     suite.lrf = c;
   }
   if (sensors & kRotating) {
-    checkLabel(p, "rot_label", ctx);
-    RotatingLaserConfig c;
-    c.label = p.getString("rot_label");
-    c.azimuthStepDeg = p.getReal("rot_azimuth_step");
-    c.elevationStepDeg = p.getReal("rot_elevation_step");
-    c.elevationMinDeg = p.getReal("rot_elevation_min");
-    c.elevationMaxDeg = p.getReal("rot_elevation_max");
+    const RotatingLaserConfig& c = set.rotatingLaser;
+    checkLabel(c.label, section, "rot_label", ctx);
     if (c.elevationMaxDeg <= c.elevationMinDeg)
       throw ConfigError(ctx.configFile, section, "rot_elevation_max",
                         "must be above rot_elevation_min");
-    c.maxRange = p.getReal("rot_max_range");
-    c.minRange = p.getReal("rot_min_range");
     if (c.minRange >= c.maxRange)
       throw ConfigError(ctx.configFile, section, "rot_min_range", "must be below rot_max_range");
-    c.rangeSigma = p.getReal("rot_range_sigma");
-    c.rangeUnits = p.getReal("rot_range_units");
     if (c.maxRange > 65535 * c.rangeUnits)
       throw ConfigError(ctx.configFile, section, "rot_max_range",
                         "exceeds what the 16-bit range image holds (65535 * rot_range_units = " +
@@ -248,22 +84,12 @@ void SimSourceBase::configure(const Params& p) {
     if (std::abs(rows - std::round(rows)) > 1e-6)
       throw ConfigError(ctx.configFile, section, "rot_elevation_step",
                         "must divide the vertical opening rot_elevation_max - rot_elevation_min");
-    c.sensorPose = p.getPose3D("rot_pose");
-    c.storePoints = p.getBool("rot_store_points");
     labels.emplace_back(c.label, "rot_label");
     suite.rotatingLaser = c;
   }
   if (sensors & kStereo) {
-    checkLabel(p, "stereo_label", ctx);
-    OmniStereoConfig c;
-    c.label = p.getString("stereo_label");
-    c.rig.camera.width = static_cast<int>(p.getInt("stereo_width"));
-    c.rig.camera.height = static_cast<int>(p.getInt("stereo_height"));
-    c.rig.camera.vfovDeg = p.getReal("stereo_vfov");
-    c.rig.baseline = p.getReal("stereo_baseline");
-    c.rig.height = p.getReal("stereo_mount_height");
-    c.pixelNoiseSigma = p.getReal("stereo_pixel_noise");
-    c.maxRange = p.getReal("stereo_max_range");
+    const OmniStereoConfig& c = set.omniStereo;
+    checkLabel(c.label, section, "stereo_label", ctx);
     labels.emplace_back(c.label, "stereo_label");
     suite.omniStereo = c;
   }
@@ -274,7 +100,7 @@ void SimSourceBase::configure(const Params& p) {
         throw ConfigError(ctx.configFile, section, labels[j].second,
                           "'" + labels[j].first + "' is also the label of " + labels[i].second +
                               ": observations are routed by label, so labels must differ");
-  pictures_ = p.getBool("pictures");
+  pictures_ = set.pictures;
 
   scene_ = std::make_shared<const Scene>(std::move(world));
   // The world for other plugins (e.g. to check a planned path against the true 3D geometry).
@@ -373,20 +199,29 @@ Report SimSourceBase::report() const {
   return r;
 }
 
-ParamSchema SimRobotSource::schema() {
+namespace {
+ParamSchema schemaOf(const ParamBinding<SimSettings>& binding) {
   ParamSchema s;
-  addCommonParams(s);
-  s.labels("sensors", "lrf, omnistereo")
-      .describe("sensors in every frame: any of lrf, rotating_laser, omnistereo (or none)");
-  addLrfParams(s);
-  addRotatingParams(s);
-  addStereoParams(s);
+  binding.declare(s);
   return s;
 }
+}  // namespace
 
-unsigned SimRobotSource::selectedSensors(const Params& p) const {
+const ParamBinding<SimSettings>& SimRobotSource::settings() {
+  static const auto b = ParamBinding<SimSettings>()
+                            .append(commonBinding())
+                            .append(sensorNamesBinding())
+                            .append(lrfBinding())
+                            .append(rotatingLaserBinding())
+                            .append(omniStereoBinding());
+  return b;
+}
+ParamSchema SimRobotSource::schema() { return schemaOf(settings()); }
+
+unsigned SimRobotSource::selectedSensors(const std::vector<std::string>& names,
+                                         const std::string& section) const {
   unsigned bits = 0;
-  for (const auto& name : p.getLabels("sensors")) {
+  for (const auto& name : names) {
     if (name == "lrf")
       bits |= kLrf;
     else if (name == "rotating_laser")
@@ -395,32 +230,31 @@ unsigned SimRobotSource::selectedSensors(const Params& p) const {
       bits |= kStereo;
     else if (name != "none")
       throw ConfigError(
-          context().configFile, p.instance(), "sensors",
+          context().configFile, section, "sensors",
           "unknown sensor '" + name + "' (expected lrf, rotating_laser, omnistereo or none)");
   }
   return bits;
 }
 
-ParamSchema SimLrfSource::schema() {
-  ParamSchema s;
-  addCommonParams(s);
-  addLrfParams(s);
-  return s;
+const ParamBinding<SimSettings>& SimLrfSource::settings() {
+  static const auto b = ParamBinding<SimSettings>().append(commonBinding()).append(lrfBinding());
+  return b;
 }
+ParamSchema SimLrfSource::schema() { return schemaOf(settings()); }
 
-ParamSchema SimRotatingLaserSource::schema() {
-  ParamSchema s;
-  addCommonParams(s);
-  addRotatingParams(s);
-  return s;
+const ParamBinding<SimSettings>& SimRotatingLaserSource::settings() {
+  static const auto b =
+      ParamBinding<SimSettings>().append(commonBinding()).append(rotatingLaserBinding());
+  return b;
 }
+ParamSchema SimRotatingLaserSource::schema() { return schemaOf(settings()); }
 
-ParamSchema SimOmniStereoSource::schema() {
-  ParamSchema s;
-  addCommonParams(s);
-  addStereoParams(s);
-  return s;
+const ParamBinding<SimSettings>& SimOmniStereoSource::settings() {
+  static const auto b =
+      ParamBinding<SimSettings>().append(commonBinding()).append(omniStereoBinding());
+  return b;
 }
+ParamSchema SimOmniStereoSource::schema() { return schemaOf(settings()); }
 
 }  // namespace strata::sim_world
 

@@ -7,6 +7,7 @@
 #pragma once
 
 #include "robot_simulator.h"
+#include "sim_params.h"
 
 #include <strata/params.h>
 #include <strata/sensor.h>
@@ -32,12 +33,13 @@ class SimSourceBase : public Source {
   enum Sensor : unsigned { kLrf = 1, kRotating = 2, kStereo = 4 };
   /// Sensors this plugin may simulate (the bit set) and those switched on by its params.
   virtual unsigned availableSensors() const = 0;
-  virtual unsigned selectedSensors(const Params&) const { return availableSensors(); }
-
-  static void addCommonParams(ParamSchema& s);
-  static void addLrfParams(ParamSchema& s);
-  static void addRotatingParams(ParamSchema& s);
-  static void addStereoParams(ParamSchema& s);
+  /// The sensors switched on by the settings' `sensors` names (ConfigError naming `section`).
+  virtual unsigned selectedSensors(const std::vector<std::string>& /*names*/,
+                                   const std::string& /*section*/) const {
+    return availableSensors();
+  }
+  /// The plugin's keys (its schema() declares them, configure() reads them).
+  virtual const ParamBinding<SimSettings>& binding() const = 0;
 
  private:
   std::string worldPath_;
@@ -54,33 +56,42 @@ class SimSourceBase : public Source {
 class SimRobotSource : public SimSourceBase {
  public:
   static ParamSchema schema();
+  static const ParamBinding<SimSettings>& settings();
 
  protected:
+  const ParamBinding<SimSettings>& binding() const override { return settings(); }
   unsigned availableSensors() const override { return kLrf | kRotating | kStereo; }
-  unsigned selectedSensors(const Params& params) const override;
+  unsigned selectedSensors(const std::vector<std::string>& names,
+                           const std::string& section) const override;
 };
 
 class SimLrfSource : public SimSourceBase {
  public:
   static ParamSchema schema();
+  static const ParamBinding<SimSettings>& settings();
 
  protected:
+  const ParamBinding<SimSettings>& binding() const override { return settings(); }
   unsigned availableSensors() const override { return kLrf; }
 };
 
 class SimRotatingLaserSource : public SimSourceBase {
  public:
   static ParamSchema schema();
+  static const ParamBinding<SimSettings>& settings();
 
  protected:
+  const ParamBinding<SimSettings>& binding() const override { return settings(); }
   unsigned availableSensors() const override { return kRotating; }
 };
 
 class SimOmniStereoSource : public SimSourceBase {
  public:
   static ParamSchema schema();
+  static const ParamBinding<SimSettings>& settings();
 
  protected:
+  const ParamBinding<SimSettings>& binding() const override { return settings(); }
   unsigned availableSensors() const override { return kStereo; }
 };
 

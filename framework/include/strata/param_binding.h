@@ -21,6 +21,10 @@
 /// // configure(): cost_ = costBinding().read(params);  then the cross-key checks
 /// ```
 ///
+/// A number or pose key may show its default as the docs have always written it
+/// (`.defaultText("0.20 0 0.35 0 0 0")` where the formatter writes `0.2 0 0.35 0 0 0`): the text
+/// must read as the member's value in `T{}`, which `declare()` checks, so the two cannot drift.
+///
 /// The member's type decides the parameter's: binding a `double` as an integer, or an `int` as
 /// a real, does not compile. Integer members of any width are filled with a range check (a value
 /// the member cannot hold is a ConfigError naming the key). A choice maps names to enum values
@@ -58,6 +62,10 @@ std::string formatParamFloat(float value);
 /// "x y phi_deg" / "x y z yaw_deg pitch_deg roll_deg", each number as formatParamReal().
 std::string formatParamPose(const mrpt::poses::CPose2D& pose);
 std::string formatParamPose(const mrpt::poses::CPose3D& pose);
+/// A pose text ("x y phi_deg", "x y z yaw pitch roll") read as Params::getPose2D()/getPose3D()
+/// read it and written as formatParamPose() writes it; nullopt when it is not a pose.
+std::optional<std::string> canonicalPose2D(const std::string& text);
+std::optional<std::string> canonicalPose3D(const std::string& text);
 /// Degrees <-> radians, the conversions Params::getPose2D() uses.
 double degreesToRadians(double degrees);
 double radiansToDegrees(double radians);
@@ -145,7 +153,14 @@ class ParamBinding {
           if constexpr (std::is_same_v<Real, float>) return detail::formatParamFloat(t.*member);
           return detail::formatParamReal(t.*member);
         },
-        [member, key](const Params& p, T& t) { t.*member = static_cast<Real>(p.getReal(key)); });
+        [member, key](const Params& p, T& t) { t.*member = static_cast<Real>(p.getReal(key)); },
+        [](const std::string& text) -> std::optional<std::string> {
+          const auto v = parse::real(text);
+          if (!v) return std::nullopt;
+          if constexpr (std::is_same_v<Real, float>)
+            return detail::formatParamFloat(static_cast<float>(*v));
+          return detail::formatParamReal(*v);
+        });
   }
 
   /// A real key filling what a member pointer cannot name (an array element, several members):
@@ -209,12 +224,14 @@ class ParamBinding {
   ParamBinding& pose2d(const std::string& key, mrpt::poses::CPose2D T::*member) {
     return add(
         key, ParamType::Pose2D, [member](const T& t) { return detail::formatParamPose(t.*member); },
-        [member, key](const Params& p, T& t) { t.*member = p.getPose2D(key); });
+        [member, key](const Params& p, T& t) { t.*member = p.getPose2D(key); },
+        [](const std::string& text) { return detail::canonicalPose2D(text); });
   }
   ParamBinding& pose3d(const std::string& key, mrpt::poses::CPose3D T::*member) {
     return add(
         key, ParamType::Pose3D, [member](const T& t) { return detail::formatParamPose(t.*member); },
-        [member, key](const Params& p, T& t) { t.*member = p.getPose3D(key); });
+        [member, key](const Params& p, T& t) { t.*member = p.getPose3D(key); },
+        [](const std::string& text) { return detail::canonicalPose3D(text); });
   }
 
   /// An optional pose: empty in the INI (and by default when T{} holds none) leaves it unset.
@@ -273,6 +290,8 @@ class ParamBinding {
       nested.defaultText = [member, f = e.defaultText](const T& t) { return f(t.*member); };
       nested.read = [member, f = e.read](const Params& p, T& t) { f(p, t.*member); };
       nested.check = e.check;
+      nested.canonical = e.canonical;
+      nested.shownDefault = e.shownDefault;
       entries_.push_back(std::move(nested));
     }
     return *this;
@@ -305,6 +324,14 @@ class ParamBinding {
     last().describe(std::move(text));
     return *this;
   }
+  /// Show the default of a real or pose key as `text` (e.g. "0 0 1.10 0 0 0", the digits the
+  /// docs have always shown) instead of the formatter's text. `declare()` refuses a text that
+  /// does not read as the member's value in T{}, and the attribute on any other kind of key.
+  ParamBinding& defaultText(std::string text) {
+    if (entries_.empty()) detail::throwBindingError("", "an attribute was given before any key");
+    entries_.back().shownDefault = std::move(text);
+    return *this;
+  }
   /// The config must give this key (no default; the member's value in T{} is not used).
   ParamBinding& required() {
     last().required = true;
@@ -320,7 +347,7 @@ class ParamBinding {
     for (const auto& e : entries_) {
       ParamSpec spec = e.spec;
       if (e.check) e.check(spec);
-      if (!spec.required) spec.defaultValue = e.defaultText(*defaults);
+      if (!spec.required) spec.defaultValue = shownDefault(e, *defaults);
       // The schema appends a key by its type (refusing a name declared twice); the binding's
       // spec then replaces the new entry whole.
       schema.required(spec.name, spec.type) = std::move(spec);
@@ -355,17 +382,35 @@ class ParamBinding {
     std::function<std::string(const T&)> defaultText;
     std::function<void(const Params&, T&)> read;
     std::function<void(const ParamSpec&)> check;  ///< schema-time check of the binding
+    /// A value's text as defaultText() writes it (nullopt: not a value); unset for kinds of key
+    /// whose default cannot be given as text.
+    std::function<std::optional<std::string>(const std::string&)> canonical;
+    std::optional<std::string> shownDefault;  ///< defaultText()'s text
   };
 
   template <class DefaultText, class Read>
-  ParamBinding& add(const std::string& key, ParamType type, DefaultText defaultText, Read read) {
+  ParamBinding& add(const std::string& key, ParamType type, DefaultText defaultText, Read read,
+                    std::function<std::optional<std::string>(const std::string&)> canonical = {}) {
     Entry e;
     e.spec.name = key;
     e.spec.type = type;
     e.defaultText = std::move(defaultText);
     e.read = std::move(read);
+    e.canonical = std::move(canonical);
     entries_.push_back(std::move(e));
     return *this;
+  }
+  // The default the schema shows: defaultText()'s text once it is checked, else the formatter's.
+  static std::string shownDefault(const Entry& e, const T& defaults) {
+    const std::string formatted = e.defaultText(defaults);
+    if (!e.shownDefault) return formatted;
+    if (!e.canonical)
+      detail::throwBindingError(e.spec.name, "defaultText() is for real and pose keys");
+    if (e.canonical(*e.shownDefault) != formatted)
+      detail::throwBindingError(e.spec.name, "defaultText '" + *e.shownDefault +
+                                                 "' does not read as the member's default '" +
+                                                 formatted + "'");
+    return *e.shownDefault;
   }
   ParamBinding& text(const std::string& key, ParamType type, std::string T::*member) {
     return add(

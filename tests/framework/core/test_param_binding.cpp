@@ -358,3 +358,64 @@ TEST(ParamBinding, AnIdentityPoseDefaultIsWrittenWithoutNegativeZeros) {
   ParamBinding<Mount>().pose3d("pose", &Mount::pose).declare(s);
   EXPECT_EQ(*s.find("pose")->defaultValue, "0 0 0 0 0 0");
 }
+
+TEST(ParamBinding, ADefaultTextIsShownWhenItReadsAsTheMembersValue) {
+  struct Mount {
+    mrpt::poses::CPose3D pose{0.20, 0, 0.35, 0, 0, 0};
+    mrpt::poses::CPose2D start{1.10, 0, 0};
+    double range = 1.5;
+  };
+  ParamSchema s;
+  ParamBinding<Mount>()
+      .pose3d("pose", &Mount::pose)
+      .defaultText("0.20 0 0.35 0 0 0")
+      .pose2d("start", &Mount::start)
+      .defaultText("1.10 0 0")
+      .real("range", &Mount::range)
+      .defaultText("1.50")
+      .declare(s);
+  EXPECT_EQ(*s.find("pose")->defaultValue, "0.20 0 0.35 0 0 0");
+  EXPECT_EQ(*s.find("start")->defaultValue, "1.10 0 0");
+  EXPECT_EQ(*s.find("range")->defaultValue, "1.50");
+}
+
+TEST(ParamBinding, ADefaultTextThatDriftsFromTheMemberIsABindingError) {
+  struct Mount {
+    mrpt::poses::CPose3D pose{0.20, 0, 0.35, 0, 0, 0};
+    std::string label = "LRF";
+  };
+  const auto declared = [](const ParamBinding<Mount>& b) {
+    ParamSchema s;
+    try {
+      b.declare(s);
+    } catch (const Error& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  EXPECT_NE(
+      declared(ParamBinding<Mount>().pose3d("pose", &Mount::pose).defaultText("0.2 0 0.3 0 0 0"))
+          .find("does not read as the member's default '0.2 0 0.35 0 0 0'"),
+      std::string::npos);
+  EXPECT_NE(declared(ParamBinding<Mount>().pose3d("pose", &Mount::pose).defaultText("0.2 0 0.35"))
+                .find("does not read"),
+            std::string::npos);
+  EXPECT_NE(declared(ParamBinding<Mount>().string("label", &Mount::label).defaultText("LRF"))
+                .find("defaultText() is for real and pose keys"),
+            std::string::npos);
+}
+
+TEST(ParamBinding, AGroupKeepsTheDefaultTextOfItsKeys) {
+  struct Laser {
+    mrpt::poses::CPose3D pose{0, 0, 1.10, 0, 0, 0};
+  };
+  struct Robot {
+    Laser laser;
+  };
+  ParamSchema s;
+  ParamBinding<Robot>()
+      .group(&Robot::laser,
+             ParamBinding<Laser>().pose3d("pose", &Laser::pose).defaultText("0 0 1.10 0 0 0"))
+      .declare(s);
+  EXPECT_EQ(*s.find("pose")->defaultValue, "0 0 1.10 0 0 0");
+}

@@ -11,6 +11,7 @@ strata_add_test(test_sim_world_sensors
 # The shipped worlds, the plugins through the harness, and rawlog bytes through the host.
 strata_add_test(test_sim_world_worlds
   SOURCES test_worlds.cpp ../../../plugins/sim_world/plugin.cpp
+          ../../../plugins/sim_world/sim_params.cpp
   LIBRARIES strata_sim_world_core strata::framework mrpt::serialization LABELS integration)
 target_compile_definitions(test_sim_world_worlds PRIVATE
   STRATA_WORLDS_DIR="${PROJECT_SOURCE_DIR}/datasets/worlds")
