@@ -8,4 +8,4 @@ strata_add_core(mcap
   SOURCES mcap_records.cpp mcap_reader.cpp mcap_file_writer.cpp ros2_definitions.cpp
   LIBRARIES strata::rosmsg ZLIB::ZLIB PkgConfig::STRATA_MCAP_LZ4 PkgConfig::STRATA_MCAP_ZSTD)
 
-strata_add_plugin(mcap SOURCES plugin.cpp LIBRARIES strata_mcap_core)
+strata_add_plugin(mcap SOURCES plugin.cpp mcap_writer.cpp LIBRARIES strata_mcap_core)

@@ -6,29 +6,37 @@
 
 #include "mcap_file_writer.h"
 
+#include <strata/param_binding.h>
+#include <strata/rosmsg/recording_settings.h>
 #include <strata/rosmsg/recording_writer.h>
+
+#include <cstddef>
+#include <string>
 
 namespace strata::mcap {
 
+/// Everything mcap_writer reads.
+struct McapWriterSettings {
+  std::string file = "frames.mcap";  ///< in the instance's output folder
+  rosmsg::RecordingWriterSettings recording;
+  rosmsg::ChunkCompression compression = rosmsg::ChunkCompression::Zstd;
+  std::size_t chunkKiB = 1024;  ///< uncompressed chunk size at which a chunk is closed
+};
+
 class McapWriter : public rosmsg::RecordingWriter {
  public:
+  static const ParamBinding<McapWriterSettings>& settings();
   static ParamSchema schema() {
     ParamSchema s;
-    declareParams(s, "frames.mcap");
-    s.choice("compression", "zstd", {"none", "lz4", "zstd"}).describe("chunk compression");
-    s.integer("chunk_size", 1024)
-        .unitIs("KiB")
-        .range(1, 1 << 20)
-        .describe("uncompressed chunk size at which a chunk is closed");
+    settings().declare(s);
     return s;
   }
+
   void configure(const Params& params) override {
-    RecordingWriter::configure(params);
-    const std::string c = params.getString("compression");
-    compression_ = c == "lz4"    ? rosmsg::ChunkCompression::Lz4
-                   : c == "zstd" ? rosmsg::ChunkCompression::Zstd
-                                 : rosmsg::ChunkCompression::None;
-    chunkBytes_ = static_cast<std::size_t>(params.getInt("chunk_size")) * 1024u;
+    const McapWriterSettings set = settings().read(params);
+    configureRecording(params.instance(), set.file, set.recording);
+    compression_ = set.compression;
+    chunkBytes_ = set.chunkKiB * 1024u;
   }
 
  protected:

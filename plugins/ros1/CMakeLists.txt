@@ -65,7 +65,7 @@ set(strata_ros1_core_sources bag_format.cpp bag_reader.cpp bag_writer.cpp grid_m
     ros1_types.cpp)
 set(strata_ros1_libraries strata::rosmsg mrpt::ros1bridge ${STRATA_ROSBAG_LIBRARY}
     ${STRATA_CONSOLE_BRIDGE_LIBRARY})
-set(strata_ros1_plugin_sources plugin.cpp)
+set(strata_ros1_plugin_sources plugin.cpp rosbag_writer.cpp)
 if(STRATA_ROS1_LIVE)
   list(APPEND strata_ros1_core_sources ros_node.cpp raw_subscription.cpp live_topics.cpp
        stop_signals.cpp publisher_sink.cpp goal_inbox.cpp)

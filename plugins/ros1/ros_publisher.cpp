@@ -39,72 +39,91 @@ std::string planStatusText(const PlanResult& r) {
 
 }  // namespace
 
+const ParamBinding<RosPublisherSettings>& RosPublisher::settings() {
+  using S = RosPublisherSettings;
+  static const auto b =
+      ParamBinding<S>()
+          .group(&S::messages, rosmsg::frameNamesBinding())
+          .string("tf_topic", &S::tfTopic)
+          .describe("topic of the transforms (topic names from the root)")
+          .string("tf_static_topic", &S::tfStaticTopic)
+          .describe("topic of the sensors' fixed poses")
+          .string("path_topic", &S::pathTopic)
+          .describe("nav_msgs/Path of the trajectory, latched (empty: not published)")
+          .labels("observations", &S::observations)
+          .describe(
+              "sensor labels of the frames' observations published on /<label> (scans as "
+              "LaserScan, 3D scans and clouds as PointCloud2), e.g. virtual_scans' scans")
+          .group(&S::messages, rosmsg::observationWritingBinding())
+          .labels("grids", &S::grids)
+          .describe(
+              "grid products (COccupancyGridMap2D) published as latched "
+              "nav_msgs/OccupancyGrid when published anew: the first on map_topic, the "
+              "others on /<product> ('.' -> '/')")
+          .string("map_topic", &S::mapTopic)
+          .describe("topic of the first grid (RViz's and move_base's map)")
+          .labels("points", &S::points)
+          .describe(
+              "point-map products (mrpt::maps::CPointsMap, e.g. colored_2d_map's "
+              "<instance>.points) published as latched PointCloud2 in map_frame (rgb for "
+              "coloured maps)")
+          .labels("plans", &S::plans)
+          .describe("plan products (<planner>.plan) published as latched nav_msgs/Path")
+          .string("planner", &S::planner)
+          .describe(
+              "planner instance that plans the goals of goal_topic from the current pose "
+              "(empty: no planning on request)")
+          .string("goal_topic", &S::goalTopic)
+          .describe(
+              "geometry_msgs/PoseStamped goals in map_frame or odom_frame (RViz's 2D Nav "
+              "Goal)")
+          .string("plan_topic", &S::planTopic)
+          .describe("nav_msgs/Path of the plan for the last goal, latched")
+          .string("plan_status_topic", &S::planStatusTopic)
+          .describe("std_msgs/String: the last goal's plan status and figures, latched")
+          .real("linger", &S::linger)
+          .unitIs("s")
+          .range(0, 60)
+          .describe(
+              "at the end, keep the node up this long so that subscribers get the final "
+              "state");
+  return b;
+}
+
 ParamSchema RosPublisher::schema() {
   ParamSchema s;
   declareNodeParams(s);
-  rosmsg::declareFrameParams(s);
-  s.string("tf_topic", "tf").describe("topic of the transforms (topic names from the root)");
-  s.string("tf_static_topic", "tf_static").describe("topic of the sensors' fixed poses");
-  s.string("path_topic", "trajectory")
-      .describe("nav_msgs/Path of the trajectory, latched (empty: not published)");
-  s.labels("observations", "LANDMARK_SCAN, OBSTACLE_SCAN")
-      .describe(
-          "sensor labels of the frames' observations published on /<label> (scans as "
-          "LaserScan, 3D scans and clouds as PointCloud2), e.g. virtual_scans' scans");
-  rosmsg::declareObservationParams(s);
-  s.labels("grids", "")
-      .describe(
-          "grid products (COccupancyGridMap2D) published as latched nav_msgs/OccupancyGrid when "
-          "published anew: the first on map_topic, the others on /<product> ('.' -> '/')");
-  s.string("map_topic", "map").describe("topic of the first grid (RViz's and move_base's map)");
-  s.labels("points", "")
-      .describe(
-          "point-map products (mrpt::maps::CPointsMap, e.g. colored_2d_map's <instance>.points) "
-          "published as latched PointCloud2 in map_frame (rgb for coloured maps)");
-  s.labels("plans", "")
-      .describe("plan products (<planner>.plan) published as latched nav_msgs/Path");
-  s.string("planner", "")
-      .describe(
-          "planner instance that plans the goals of goal_topic from the current pose (empty: no "
-          "planning on request)");
-  s.string("goal_topic", "move_base_simple/goal")
-      .describe("geometry_msgs/PoseStamped goals in map_frame or odom_frame (RViz's 2D Nav Goal)");
-  s.string("plan_topic", "plan").describe("nav_msgs/Path of the plan for the last goal, latched");
-  s.string("plan_status_topic", "plan_status")
-      .describe("std_msgs/String: the last goal's plan status and figures, latched");
-  s.real("linger", 1.0)
-      .unitIs("s")
-      .range(0, 60)
-      .describe("at the end, keep the node up this long so that subscribers get the final state");
+  settings().declare(s);
   return s;
 }
 
 void RosPublisher::configure(const Params& params) {
   const std::string& cfg = context().configFile;
-  rosmsg::MessageWriterOptions o = rosmsg::readMessageWriterOptions(params, cfg);
-  tfTopic_ = rosmsg::rootTopic(params.getString("tf_topic"));
-  tfStaticTopic_ = rosmsg::rootTopic(params.getString("tf_static_topic"));
+  const RosPublisherSettings set = settings().read(params);
+  rosmsg::MessageWriterOptions o =
+      rosmsg::toMessageWriterOptions(set.messages, cfg, params.instance());
+  tfTopic_ = rosmsg::rootTopic(set.tfTopic);
+  tfStaticTopic_ = rosmsg::rootTopic(set.tfStaticTopic);
   o.tfTopic = tfTopic_;
   o.tfStaticTopic = tfStaticTopic_;
   writer_ = rosmsg::MessageWriter(o);
-  pathTopic_ = rosmsg::rootTopic(params.getString("path_topic"));
-  mapTopic_ = rosmsg::rootTopic(params.getString("map_topic"));
-  planTopic_ = rosmsg::rootTopic(params.getString("plan_topic"));
-  statusTopic_ = rosmsg::rootTopic(params.getString("plan_status_topic"));
-  observations_ = params.getLabels("observations");
-  grids_ = params.getLabels("grids");
-  points_ = params.getLabels("points");
-  plans_ = params.getLabels("plans");
-  plannerName_ = params.getString("planner");
-  linger_ = params.getReal("linger");
+  pathTopic_ = rosmsg::rootTopic(set.pathTopic);
+  mapTopic_ = rosmsg::rootTopic(set.mapTopic);
+  planTopic_ = rosmsg::rootTopic(set.planTopic);
+  statusTopic_ = rosmsg::rootTopic(set.planStatusTopic);
+  observations_ = set.observations;
+  grids_ = set.grids;
+  points_ = set.points;
+  plans_ = set.plans;
+  plannerName_ = set.planner;
+  linger_ = set.linger;
   if (!grids_.empty() && mapTopic_.empty())
     throw ConfigError(cfg, params.instance(), "map_topic", "is empty but grids are published");
 
   node_ = acquireNode(params, cfg);
   sink_ = std::make_unique<PublisherSink>(node_);
   writer_.setSink(*sink_);
-  if (!plannerName_.empty())
-    goals_ = std::make_unique<GoalInbox>(*node_, params.getString("goal_topic"));
+  if (!plannerName_.empty()) goals_ = std::make_unique<GoalInbox>(*node_, set.goalTopic);
 }
 
 std::vector<ProductDecl> RosPublisher::needs() const {

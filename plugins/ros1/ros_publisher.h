@@ -28,8 +28,10 @@
 #include "publisher_sink.h"
 
 #include <strata/mapper.h>
+#include <strata/param_binding.h>
 #include <strata/planner.h>
 #include <strata/rosmsg/message_writer.h>
+#include <strata/rosmsg/recording_settings.h>
 
 #include <map>
 #include <memory>
@@ -39,8 +41,26 @@
 
 namespace strata::ros1 {
 
+/// Everything ros_publisher reads but the node keys (nodeBinding()). Topic names as the schema
+/// shows them, rooted (rosmsg::rootTopic()) in configure().
+struct RosPublisherSettings {
+  rosmsg::MessageWriterSettings messages;  ///< frame names and how observations are written
+  std::string tfTopic = "tf", tfStaticTopic = "tf_static";
+  std::string pathTopic = "trajectory";  ///< empty: not published
+  std::vector<std::string> observations{"LANDMARK_SCAN", "OBSTACLE_SCAN"};  ///< sensor labels
+  std::vector<std::string> grids;                                           ///< grid products
+  std::string mapTopic = "map";                                             ///< of the first grid
+  std::vector<std::string> points, plans;
+  std::string planner;  ///< instance planning the goals (empty: none)
+  std::string goalTopic = "move_base_simple/goal";
+  std::string planTopic = "plan", planStatusTopic = "plan_status";
+  double linger = 1.0;  ///< s the node stays up at the end
+};
+
 class RosPublisher : public Mapper {
  public:
+  /// The keys after node_name, master_uri and master_timeout.
+  static const ParamBinding<RosPublisherSettings>& settings();
   static ParamSchema schema();
   void configure(const Params& params) override;
   std::vector<ProductDecl> needs() const override;

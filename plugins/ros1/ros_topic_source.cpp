@@ -5,24 +5,28 @@
 
 namespace strata::ros1 {
 
-void declareNodeParams(ParamSchema& s) {
-  s.string("node_name", "strata")
-      .describe(
-          "name of this process's ROS node (one per process: the live plugins of a config "
-          "share it; a second node of the same name makes the master shut the first down)");
-  s.string("master_uri", "")
-      .describe("the ROS master, http://HOST:PORT (empty: ROS_MASTER_URI, as every ROS node)");
-  s.real("master_timeout", 2.0)
-      .unitIs("s")
-      .range(0.1, 60)
-      .describe("a call to the master that takes longer fails (the master is taken as gone)");
+const ParamBinding<RosNodeOptions>& nodeBinding() {
+  using O = RosNodeOptions;
+  static const auto b =
+      ParamBinding<O>()
+          .string("node_name", &O::name)
+          .describe(
+              "name of this process's ROS node (one per process: the live plugins of a "
+              "config share it; a second node of the same name makes the master shut the "
+              "first down)")
+          .string("master_uri", &O::masterUri)
+          .describe("the ROS master, http://HOST:PORT (empty: ROS_MASTER_URI, as every ROS node)")
+          .real("master_timeout", &O::masterTimeout)
+          .unitIs("s")
+          .range(0.1, 60)
+          .describe("a call to the master that takes longer fails (the master is taken as gone)");
+  return b;
 }
 
+void declareNodeParams(ParamSchema& s) { nodeBinding().declare(s); }
+
 std::shared_ptr<RosNode> acquireNode(const Params& params, const std::string& configFile) {
-  RosNodeOptions o;
-  o.name = params.getString("node_name");
-  o.masterUri = params.getString("master_uri");
-  o.masterTimeout = params.getReal("master_timeout");
+  const RosNodeOptions o = nodeBinding().read(params);
   try {
     return RosNode::acquire(o);
   } catch (const RosNodeError& e) {
@@ -30,21 +34,29 @@ std::shared_ptr<RosNode> acquireNode(const Params& params, const std::string& co
   }
 }
 
+const ParamBinding<LiveTopicsOptions>& RosTopicSource::queueBinding() {
+  using O = LiveTopicsOptions;
+  static const auto b =
+      ParamBinding<O>()
+          .integer("queue_size", &O::queueSize)
+          .range(1, 100000)
+          .describe(
+              "messages waiting per topic; a message arriving at a full topic drops its "
+              "oldest (counted in the report)")
+          .real("idle_timeout", &O::idleTimeout)
+          .unitIs("s")
+          .range(0, 1e6)
+          .describe(
+              "end the run after this long without a message, once messages came (0: run "
+              "until SIGINT / SIGTERM)");
+  return b;
+}
+
 ParamSchema RosTopicSource::schema() {
   ParamSchema s;
   rosmsg::declareRecordingParams(s);
   declareNodeParams(s);
-  s.integer("queue_size", 50)
-      .range(1, 100000)
-      .describe(
-          "messages waiting per topic; a message arriving at a full topic drops its oldest "
-          "(counted in the report)");
-  s.real("idle_timeout", 0)
-      .unitIs("s")
-      .range(0, 1e6)
-      .describe(
-          "end the run after this long without a message, once messages came (0: run until "
-          "SIGINT / SIGTERM)");
+  queueBinding().declare(s);
   return s;
 }
 
@@ -52,7 +64,7 @@ void RosTopicSource::configure(const Params& params) {
   const std::string& cfg = context().configFile;
   rosmsg::RecordingOptions o = rosmsg::readRecordingOptions(params, cfg);
   o.settledFrames = true;
-  LiveTopicsOptions lo;
+  LiveTopicsOptions lo = queueBinding().read(params);
   for (const auto& t : o.topics) lo.named.insert(rootName(t));
   for (const std::string& t : {o.frameTopic, o.tfTopic, o.tfStaticTopic})
     if (!t.empty()) lo.named.insert(rootName(t));
@@ -62,8 +74,6 @@ void RosTopicSource::configure(const Params& params) {
     lo.named.insert(o.groundTruthTopic == "auto" ? "/ground_truth" : rootName(o.groundTruthTopic));
   lo.allSensorTopics = o.topics.empty();
   lo.odometryTopics = o.odometryTopic == "auto";
-  lo.queueSize = static_cast<std::size_t>(params.getInt("queue_size"));
-  lo.idleTimeout = params.getReal("idle_timeout");
 
   node_ = acquireNode(params, cfg);
   auto topics = std::make_unique<LiveTopics>(node_, lo);

@@ -8,6 +8,7 @@
 
 #include "live_topics.h"
 
+#include <strata/param_binding.h>
 #include <strata/rosmsg/recording_reader.h>
 #include <strata/sensor.h>
 
@@ -16,12 +17,15 @@
 namespace strata::ros1 {
 
 /// The parameters of the process's ROS node, which ros_topic_source and ros_publisher share.
+const ParamBinding<RosNodeOptions>& nodeBinding();
 void declareNodeParams(ParamSchema& s);
 /// The node of those parameters (started on first use); RosNodeError becomes a ConfigError.
 std::shared_ptr<RosNode> acquireNode(const Params& params, const std::string& configFile);
 
 class RosTopicSource : public Source {
  public:
+  /// queue_size and idle_timeout (after the recording and node keys).
+  static const ParamBinding<LiveTopicsOptions>& queueBinding();
   static ParamSchema schema();
   void configure(const Params& params) override;
   bool next(Frame& frame) override;

@@ -6,30 +6,37 @@
 
 #include "bag_writer.h"
 
+#include <strata/param_binding.h>
+#include <strata/rosmsg/recording_settings.h>
 #include <strata/rosmsg/recording_writer.h>
+
+#include <cstdint>
+#include <string>
 
 namespace strata::ros1 {
 
+/// Everything rosbag_writer reads; the chunk defaults are rosbag record's.
+struct RosbagWriterSettings {
+  std::string file = "frames.bag";  ///< in the instance's output folder
+  rosmsg::RecordingWriterSettings recording;
+  rosmsg::ChunkCompression compression = rosmsg::ChunkCompression::None;
+  std::uint32_t chunkKiB = 768;  ///< uncompressed chunk size at which a chunk is closed
+};
+
 class RosbagWriter : public rosmsg::RecordingWriter {
  public:
+  static const ParamBinding<RosbagWriterSettings>& settings();
   static ParamSchema schema() {
     ParamSchema s;
-    declareParams(s, "frames.bag");
-    s.choice("compression", "none", {"none", "bz2", "lz4"})
-        .describe("chunk compression (rosbag record's default is none)");
-    s.integer("chunk_size", 768)
-        .unitIs("KiB")
-        .range(1, 1 << 20)
-        .describe("uncompressed chunk size at which a chunk is closed (rosbag's default: 768)");
+    settings().declare(s);
     return s;
   }
+
   void configure(const Params& params) override {
-    RecordingWriter::configure(params);
-    const std::string c = params.getString("compression");
-    compression_ = c == "bz2"   ? rosmsg::ChunkCompression::Bz2
-                   : c == "lz4" ? rosmsg::ChunkCompression::Lz4
-                                : rosmsg::ChunkCompression::None;
-    chunkBytes_ = static_cast<std::uint32_t>(params.getInt("chunk_size")) * 1024u;
+    const RosbagWriterSettings set = settings().read(params);
+    configureRecording(params.instance(), set.file, set.recording);
+    compression_ = set.compression;
+    chunkBytes_ = set.chunkKiB * 1024u;
   }
 
  protected:

@@ -1,5 +1,6 @@
 #include <strata/errors.h>
 #include <strata/file_source.h>
+#include <strata/rosmsg/recording_settings.h>
 #include <strata/rosmsg/recording_source.h>
 
 #include <cmath>
@@ -21,104 +22,24 @@ ParamSchema RecordingSource::recordingSchema(const std::string& fileDescription)
 }
 
 void declareRecordingParams(ParamSchema& s) {
-  s.labels("topics", "")
-      .describe(
-          "sensor topics read (sensor_msgs/LaserScan, PointCloud2, Imu); empty: every one there "
-          "is");
-  s.string("frame_topic", "")
-      .describe(
-          "topic whose messages make frames (empty: the first PointCloud2 topic, else the first "
-          "LaserScan topic, else the first Imu topic)");
-  s.string("odometry_topic", "auto")
-      .describe(
-          "nav_msgs/Odometry topic of the odometry, 'tf' (odom_frame -> base_frame in the tf "
-          "topic), "
-          "'none', or 'auto' (the only Odometry topic besides the ground truth, else the one "
-          "named odom, else tf)");
-  s.string("ground_truth_topic", "auto")
-      .describe(
-          "nav_msgs/Odometry, geometry_msgs/PoseStamped or PoseWithCovarianceStamped topic of the "
-          "true robot pose; 'auto': ground_truth when there is one (as the writers name it); "
-          "empty: none");
-  s.string("tf_topic", "tf")
-      .describe(
-          "topic of the transforms that change (tf2_msgs/TFMessage; topic names are compared "
-          "with or without their leading slash)");
-  s.string("tf_static_topic", "tf_static").describe("topic of the static transforms");
-  s.string("base_frame", "base_link")
-      .describe("the robot's frame (REP-105): sensor poses are given on it");
-  s.string("odom_frame", "odom").describe("the odometry frame (REP-105) for odometry from tf");
-  s.choice("missing_sensor_pose", "identity", {"identity", "error"})
-      .describe(
-          "a sensor frame that tf does not connect to base_frame: the sensor at the robot's "
-          "origin (counted in the report), or a data error");
-  s.choice("stamps", "header", {"header", "record"})
-      .describe(
-          "time of a message: its header stamp (the record time when the stamp is 0), or the "
-          "time it was recorded");
-  s.real("reorder_window", 0.5)
-      .unitIs("s")
-      .range(0, 60)
-      .describe(
-          "a frame is complete once a message stamped this much past the midpoint to the next "
-          "frame has been read (messages arrive in recording order, not stamp order)");
-  s.real("max_extrapolation", 0.2)
-      .unitIs("s")
-      .range(0, 10)
-      .describe(
-          "tf, odometry and ground truth are held at their nearest sample at most this far "
-          "beyond their data; farther, a frame has none");
-  s.string("ring_field", "ring")
-      .describe(
-          "PointCloud2 field of the laser ring: a cloud with it and a time field is a rotating "
-          "scan (empty: clouds are always point clouds)");
-  s.labels("time_fields", "time, t, timestamp, time_stamp, offset_time")
-      .describe(
-          "PointCloud2 fields tried, in order, for the point time (floats: s after the stamp, "
-          "or absolute s above 1e8; 32-bit integers: ns after the stamp)");
-  s.real("range_resolution", 0.001)
-      .unitIs("m")
-      .range(1e-5, 1)
-      .describe("metres per range unit of the rotating scans' range images");
-  s.integer("ring_count", 0)
-      .range(0, 1024)
-      .describe("rows of the rotating scans (0: the largest ring value + 1 of each cloud)");
-  s.real("cloud_max_range", 0)
-      .unitIs("m")
-      .min(0)
-      .describe("maxRange of the rotating scans (0: the largest range the image holds)");
+  recordingBinding().declare(s);
   declareFrameRange(s, "recording order");
 }
 
 RecordingOptions readRecordingOptions(const Params& params, const std::string& cfg) {
-  const std::string& section = params.instance();
-  RecordingOptions o;
-  o.topics = params.getLabels("topics");
-  o.frameTopic = params.getString("frame_topic");
-  o.odometryTopic = params.getString("odometry_topic");
-  o.groundTruthTopic = params.getString("ground_truth_topic");
-  o.tfTopic = params.getString("tf_topic");
-  o.tfStaticTopic = params.getString("tf_static_topic");
-  o.baseFrame = params.getString("base_frame");
-  o.odomFrame = params.getString("odom_frame");
-  o.missingSensorPose = params.getString("missing_sensor_pose") == "error"
-                            ? RecordingOptions::MissingPose::Error
-                            : RecordingOptions::MissingPose::Identity;
-  o.stamps = params.getString("stamps") == "record" ? RecordingOptions::Stamps::Record
-                                                    : RecordingOptions::Stamps::Header;
-  o.reorderWindow = params.getReal("reorder_window");
-  o.maxExtrapolation = params.getReal("max_extrapolation");
-  o.cloud.ringField = params.getString("ring_field");
-  o.cloud.timeFields = params.getLabels("time_fields");
-  o.cloud.rangeResolution = params.getReal("range_resolution");
-  o.cloud.ringCount = static_cast<std::size_t>(params.getInt("ring_count"));
-  o.cloud.maxRange = params.getReal("cloud_max_range");
+  const RecordingSettings settings = recordingBinding().read(params);
+  RecordingOptions o = settings.options;
+  o.tfTopic = settings.tfTopic;
+  o.tfStaticTopic = settings.tfStaticTopic;
   o.frames = readFrameRange(params, cfg);
   if (!o.frameTopic.empty() && !o.topics.empty() &&
-      std::find(o.topics.begin(), o.topics.end(), o.frameTopic) == o.topics.end())
-    throw ConfigError(cfg, section, "frame_topic",
-                      "'" + o.frameTopic + "' is not among the topics read (topics = " +
-                          params.getString("topics") + ")");
+      std::find(o.topics.begin(), o.topics.end(), o.frameTopic) == o.topics.end()) {
+    std::string topics;
+    for (const auto& t : o.topics) topics += (topics.empty() ? "" : ", ") + t;
+    throw ConfigError(
+        cfg, params.instance(), "frame_topic",
+        "'" + o.frameTopic + "' is not among the topics read (topics = " + topics + ")");
+  }
   return o;
 }
 
@@ -126,16 +47,18 @@ void RecordingSource::configure(const Params& params) {
   const std::string& section = params.instance();
   const std::string& cfg = context().configFile;
   RecordingOptions o = readRecordingOptions(params, cfg);
+  const RecordingOptions named = o;  // the topics the config names, checked once open
   const std::string file = existingFile(params, "file", cfg);
   try {
     reader_ = std::make_unique<RecordingReader>(open(file), std::move(o));
   } catch (const OptionError& e) {
     throw ConfigError(cfg, section, e.key(), e.what());
   }
-  checkNamedTopics(params);
+  checkNamedTopics(named, section);
 }
 
-void RecordingSource::checkNamedTopics(const Params& params) const {
+void RecordingSource::checkNamedTopics(const RecordingOptions& o,
+                                       const std::string& section) const {
   if (!reader_->source().indexed()) return;  // topics appear while reading
   const auto names = reader_->topicNames();
   auto has = [&](const std::string& t) {
@@ -147,15 +70,14 @@ void RecordingSource::checkNamedTopics(const Params& params) const {
   for (const auto& n : names) list += (list.empty() ? "" : ", ") + n;
   auto check = [&](const std::string& key, const std::string& topic) {
     if (!topic.empty() && !has(topic))
-      throw ConfigError(context().configFile, params.instance(), key,
+      throw ConfigError(context().configFile, section, key,
                         "no topic '" + topic + "' in " + reader_->source().name() +
                             " (topics: " + (list.empty() ? "none" : list) + ")");
   };
-  for (const auto& t : params.getLabels("topics")) check("topics", t);
-  check("frame_topic", params.getString("frame_topic"));
-  if (params.getString("ground_truth_topic") != "auto")
-    check("ground_truth_topic", params.getString("ground_truth_topic"));
-  const std::string odom = params.getString("odometry_topic");
+  for (const auto& t : o.topics) check("topics", t);
+  check("frame_topic", o.frameTopic);
+  if (o.groundTruthTopic != "auto") check("ground_truth_topic", o.groundTruthTopic);
+  const std::string& odom = o.odometryTopic;
   if (odom != "auto" && odom != "tf" && odom != "none") check("odometry_topic", odom);
 }
 

@@ -1,6 +1,7 @@
 #include <strata/errors.h>
 #include <strata/outputs.h>
 #include <strata/rosmsg/conversions.h>
+#include <strata/rosmsg/recording_settings.h>
 #include <strata/rosmsg/recording_writer.h>
 
 #include <mrpt/obs/CObservationOdometry.h>
@@ -17,95 +18,53 @@ constexpr double kDeg = 3.14159265358979323846 / 180.0;
 
 RecordingWriter::~RecordingWriter() = default;
 
-void declareFrameParams(ParamSchema& s) {
-  s.string("base_frame", "base_link").describe("the robot's frame (REP-105)");
-  s.string("odom_frame", "odom").describe("the odometry frame (REP-105)");
-  s.string("map_frame", "map").describe("the map frame of the trajectory, plans and grids");
-}
+void declareFrameParams(ParamSchema& s) { frameNamesBinding().declare(s); }
 
-void declareObservationParams(ParamSchema& s) {
-  s.real("sweep_duration", 0.1)
-      .unitIs("s")
-      .range(0, 3600)
-      .describe(
-          "3D range images (no firing times in MRPT): column i of N fired at i * "
-          "sweep_duration / N (the rotating scan's own sweepDuration is used for those)");
-  s.boolean("organised_clouds", true)
-      .describe(
-          "rotating scans as organised clouds, one row per ring with NaN points for no returns "
-          "(Ouster's layout), or as one row of their returns (Velodyne's driver)");
-  s.string("rotating_elevations", "")
-      .unitIs("deg")
-      .describe(
-          "CObservationRotatingScan (MRPT 2.5 stores no ring angles): the elevation of each "
-          "ring, or 'lowest highest' for uniform rings; empty: rotating scans are not written");
-}
+void declareObservationParams(ParamSchema& s) { observationWritingBinding().declare(s); }
 
-MessageWriterOptions readMessageWriterOptions(const Params& params, const std::string& cfg) {
-  MessageWriterOptions o;
-  o.baseFrame = params.getString("base_frame");
-  o.odomFrame = params.getString("odom_frame");
-  o.mapFrame = params.getString("map_frame");
-  o.sweepDuration = params.getReal("sweep_duration");
-  o.organisedClouds = params.getBool("organised_clouds");
-  const std::string elevations = params.getString("rotating_elevations");
+MessageWriterOptions toMessageWriterOptions(const MessageWriterSettings& settings,
+                                            const std::string& cfg, const std::string& section) {
+  MessageWriterOptions o = settings.options;
+  const std::string& elevations = settings.rotatingElevations;
   if (!elevations.empty()) {
     for (const auto& v : parse::labels(elevations)) {
       const auto d = parse::real(v);
       if (!d)
-        throw ConfigError(cfg, params.instance(), "rotating_elevations",
+        throw ConfigError(cfg, section, "rotating_elevations",
                           "'" + v + "' is not a number of degrees");
       o.rotatingElevations.push_back(*d * kDeg);
     }
     if (o.rotatingElevations.size() < 2)
-      throw ConfigError(cfg, params.instance(), "rotating_elevations",
+      throw ConfigError(cfg, section, "rotating_elevations",
                         "needs two values (lowest, highest) or one per ring");
   }
   return o;
 }
 
-void RecordingWriter::declareParams(ParamSchema& s, const std::string& defaultFile) {
-  s.string("file", defaultFile).describe("file to write, relative to the instance's output folder");
-  s.labels("labels", "")
-      .describe(
-          "sensor labels of the observations written (empty: all); odometry and ground truth are "
-          "always written");
-  declareFrameParams(s);
-  s.string("odometry_topic", "odom")
-      .describe(
-          "nav_msgs/Odometry topic of the odometry (topic names are written from the root "
-          "namespace, with a leading slash)");
-  s.string("ground_truth_topic", "ground_truth")
-      .describe("nav_msgs/Odometry topic of the frames' ground truth");
-  s.string("path_topic", "trajectory")
-      .describe("nav_msgs/Path topic of the final trajectory (empty: not written)");
-  s.boolean("trajectory", true)
-      .describe(
-          "write the final trajectory at the end (tf map_frame -> odom_frame and the path); "
-          "false for recordings of what the robot measured, to be played to a live Strata");
-  declareObservationParams(s);
-  s.labels("grids", "")
-      .describe("grid products (COccupancyGridMap2D) written at the end as nav_msgs/OccupancyGrid");
-  s.labels("plans", "")
-      .describe("plan products (<planner>.plan, strata::PlanResult) written as nav_msgs/Path");
+MessageWriterOptions readMessageWriterOptions(const Params& params, const std::string& cfg) {
+  MessageWriterSettings settings;
+  frameNamesBinding().readInto(params, settings);
+  observationWritingBinding().readInto(params, settings);
+  return toMessageWriterOptions(settings, cfg, params.instance());
 }
 
-void RecordingWriter::configure(const Params& params) {
+void RecordingWriter::configureRecording(const std::string& section, const std::string& file,
+                                         const RecordingWriterSettings& settings) {
   const std::string& cfg = context().configFile;
-  fileName_ = params.getString("file");
+  fileName_ = file;
   const std::filesystem::path p(fileName_);
   if (fileName_.empty() || p.is_absolute() || p.lexically_normal().string().rfind("..", 0) == 0)
-    throw ConfigError(cfg, params.instance(), "file",
+    throw ConfigError(cfg, section, "file",
                       "'" + fileName_ + "' must be a relative path inside the output folder");
   RecordingWriterOptions o;
-  o.messages = readMessageWriterOptions(params, cfg);
-  o.labels = params.getLabels("labels");
-  o.odometryTopic = rootTopic(params.getString("odometry_topic"));
-  o.groundTruthTopic = rootTopic(params.getString("ground_truth_topic"));
-  o.pathTopic = rootTopic(params.getString("path_topic"));
-  o.trajectory = params.getBool("trajectory");
-  o.grids = params.getLabels("grids");
-  o.plans = params.getLabels("plans");
+  o.messages = toMessageWriterOptions(settings.messages, cfg, section);
+  o.labels = settings.labels;
+  o.odometryTopic = rootTopic(settings.odometryTopic);
+  o.groundTruthTopic = rootTopic(settings.groundTruthTopic);
+  o.pathTopic = rootTopic(settings.pathTopic);
+  o.trajectory = settings.trajectory;
+  o.grids = settings.grids;
+  o.plans = settings.plans;
   writer_ = MessageWriter(o.messages);
   options_ = std::move(o);
 }

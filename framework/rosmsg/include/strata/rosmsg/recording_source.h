@@ -17,7 +17,8 @@
 namespace strata::rosmsg {
 
 /// The parameters every recording source takes (topics, frames, tf, clouds, frame range): the
-/// file sources' and the live ROS source's (ros_topic_source) alike.
+/// file sources' and the live ROS source's (ros_topic_source) alike (recording_settings.h binds
+/// them).
 void declareRecordingParams(ParamSchema& s);
 /// Those parameters as options; ConfigError (in `configFile`) for combinations that do not fit.
 RecordingOptions readRecordingOptions(const Params& params, const std::string& configFile);
@@ -52,7 +53,8 @@ class RecordingSource : public Source, public InputDescriber {
   virtual std::unique_ptr<MessageSource> open(const std::string& path) = 0;
 
  private:
-  void checkNamedTopics(const Params& params) const;
+  /// ConfigError (naming `section` and the key) for a topic `o` names that the indexed file lacks.
+  void checkNamedTopics(const RecordingOptions& o, const std::string& section) const;
   std::unique_ptr<RecordingReader> reader_;
 };
 

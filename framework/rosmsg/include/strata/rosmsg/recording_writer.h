@@ -41,6 +41,9 @@
 
 namespace strata::rosmsg {
 
+struct MessageWriterSettings;  // recording_settings.h
+struct RecordingWriterSettings;
+
 struct RecordingWriterOptions {
   MessageWriterOptions messages;    ///< frames, tf topics, cloud options
   std::vector<std::string> labels;  ///< observations written (empty: all)
@@ -53,10 +56,6 @@ struct RecordingWriterOptions {
 class RecordingWriter : public Mapper {
  public:
   ~RecordingWriter() override;
-  /// The parameters both writers take (the subclass adds its compression).
-  static void declareParams(ParamSchema& s, const std::string& defaultFile);
-
-  void configure(const Params& params) override;
   std::vector<ProductDecl> needs() const override;
   void process(const Frame& frame, const Trajectory& trajectory) override;
   void trajectoryFinal(const Trajectory& trajectory) override;
@@ -67,6 +66,12 @@ class RecordingWriter : public Mapper {
   std::string outputPath() const;
 
  protected:
+  /// The subclass's configure(): `file` (its key, with the writer's default name) and the keys
+  /// of recordingWriterBinding() (recording_settings.h), whose topic names are rooted here.
+  /// ConfigError naming `section` and the key.
+  void configureRecording(const std::string& section, const std::string& file,
+                          const RecordingWriterSettings& settings);
+
   /// Opens the file at `path` for writing (OutputError).
   virtual std::unique_ptr<MessageSink> openSink(const std::string& path) = 0;
 
@@ -98,5 +103,10 @@ void declareFrameParams(ParamSchema& s);
 void declareObservationParams(ParamSchema& s);
 /// Those parameters as MessageWriterOptions; ConfigError for bad rotating_elevations.
 MessageWriterOptions readMessageWriterOptions(const Params& params, const std::string& configFile);
+/// Settings of those parameters as MessageWriterOptions (ring elevations parsed, in rad);
+/// ConfigError naming `section` for bad rotating_elevations.
+MessageWriterOptions toMessageWriterOptions(const MessageWriterSettings& settings,
+                                            const std::string& configFile,
+                                            const std::string& section);
 
 }  // namespace strata::rosmsg
