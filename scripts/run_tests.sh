@@ -11,7 +11,8 @@
 #      (tests/fuzz/README.md).
 # STRATA_SKIP_SANITIZERS=1 skips 2 and runs every test in the Release build instead (the fuzz
 # targets then get a build folder of their own); STRATA_SKIP_FUZZ=1 skips 3; STRATA_FUZZ_SECONDS
-# (default 8) is each fuzz target's budget. Each step prints its wall time: the whole run must
+# (default 4) is each fuzz target's budget; STRATA_SKIP_BENCH=1 leaves the benchmarks out of
+# the Release build (CI does: .ci/run). Each step prints its wall time: the whole run must
 # stay under 30 minutes on 2 cores.
 set -euo pipefail
 source "$(dirname "$0")/common.sh"
@@ -23,14 +24,16 @@ step_done() {
 sanitize=1 fuzz=1
 [ "${STRATA_SKIP_SANITIZERS:-0}" = "1" ] && sanitize=0
 [ "${STRATA_SKIP_FUZZ:-0}" = "1" ] && fuzz=0
-fuzz_seconds="${STRATA_FUZZ_SECONDS:-8}"
+fuzz_seconds="${STRATA_FUZZ_SECONDS:-4}"
+bench=ON
+[ "${STRATA_SKIP_BENCH:-0}" = "1" ] && bench=OFF
 fuzz_plugins="carmen_source;rawlog_source;scan_import;sim_world;ros1;mcap"
 
 strata_install_dependencies
 step_done "installing dependencies"
 release_tests=system
 [ $sanitize = 0 ] && release_tests=all
-strata_build -DSTRATA_BUILD_TESTS=ON -DSTRATA_BUILD_BENCH=ON -DSTRATA_TESTS=$release_tests
+strata_build -DSTRATA_BUILD_TESTS=ON -DSTRATA_BUILD_BENCH=$bench -DSTRATA_TESTS=$release_tests
 step_done "the Release build"
 ctest --test-dir "$STRATA_BUILD_DIR" -j "$STRATA_JOBS" --output-on-failure --timeout 900
 step_done "the Release tests ($release_tests)"

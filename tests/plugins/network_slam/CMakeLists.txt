@@ -5,8 +5,6 @@ strata_add_test(test_network_slam
   LABELS unit
   SYSTEM_CASES NetworkSlamPlugin.WithoutLoopClosureTheRingDrifts
                NetworkSlamPlugin.LoopClosureOnASimulatedRingBeatsOdometryByFar
-               NetworkSlamPlugin.WideSearchClosesALoopTheLocalMatcherMisses
-               NetworkSlamPlugin.WideSearchClosesNoFalseLoopInARepeatingCorridor
                NetworkSlamPlugin.MrptGraphSlamSolverClosesTheRingToo)
 
 # On ../shared/datasets/radish/aces.clf.bz2 + aces.relations (skipped when absent); needs the
@@ -23,4 +21,6 @@ endif()
 strata_add_test(test_network_slam_wide
   SOURCES test_network_slam_wide.cpp ${PROJECT_SOURCE_DIR}/plugins/network_slam/plugin.cpp
   LIBRARIES strata_network_slam_core strata::framework
-  LABELS unit)
+  LABELS unit
+  SYSTEM_CASES NetworkSlamPlugin.WideSearchClosesALoopTheLocalMatcherMisses
+               NetworkSlamPlugin.WideSearchClosesNoFalseLoopInARepeatingCorridor)
