@@ -18,10 +18,6 @@ constexpr double kDeg = 3.14159265358979323846 / 180.0;
 
 RecordingWriter::~RecordingWriter() = default;
 
-void declareFrameParams(ParamSchema& s) { frameNamesBinding().declare(s); }
-
-void declareObservationParams(ParamSchema& s) { observationWritingBinding().declare(s); }
-
 MessageWriterOptions toMessageWriterOptions(const MessageWriterSettings& settings,
                                             const std::string& cfg, const std::string& section) {
   MessageWriterOptions o = settings.options;
@@ -39,13 +35,6 @@ MessageWriterOptions toMessageWriterOptions(const MessageWriterSettings& setting
                         "needs two values (lowest, highest) or one per ring");
   }
   return o;
-}
-
-MessageWriterOptions readMessageWriterOptions(const Params& params, const std::string& cfg) {
-  MessageWriterSettings settings;
-  frameNamesBinding().readInto(params, settings);
-  observationWritingBinding().readInto(params, settings);
-  return toMessageWriterOptions(settings, cfg, params.instance());
 }
 
 void RecordingWriter::configureRecording(const std::string& section, const std::string& file,

@@ -5,7 +5,7 @@
 /// that differs from the option structs the cores read (the tf topics, topic names without the
 /// leading slash the writers add, ring elevations as degrees text), the setting is a member of
 /// its own here and the conversion to the options is done in one place each
-/// (readRecordingOptions(), readMessageWriterOptions(), RecordingWriter::configureRecording()).
+/// (readRecordingOptions(), toMessageWriterOptions(), RecordingWriter::configureRecording()).
 #pragma once
 
 #include <strata/param_binding.h>

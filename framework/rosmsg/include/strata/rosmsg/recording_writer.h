@@ -97,12 +97,6 @@ class RecordingWriter : public Mapper {
   std::size_t gridsWritten_ = 0, plansWritten_ = 0;
 };
 
-/// Parameters both writers and ros_publisher share: base_frame, odom_frame, map_frame ...
-void declareFrameParams(ParamSchema& s);
-/// ... and sweep_duration, organised_clouds, rotating_elevations (how observations are written).
-void declareObservationParams(ParamSchema& s);
-/// Those parameters as MessageWriterOptions; ConfigError for bad rotating_elevations.
-MessageWriterOptions readMessageWriterOptions(const Params& params, const std::string& configFile);
 /// Settings of those parameters as MessageWriterOptions (ring elevations parsed, in rad);
 /// ConfigError naming `section` for bad rotating_elevations.
 MessageWriterOptions toMessageWriterOptions(const MessageWriterSettings& settings,
