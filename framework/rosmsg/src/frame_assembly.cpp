@@ -58,7 +58,7 @@ bool RecordingReader::emitReady(bool flushAll) {
     double mid = std::numeric_limits<double>::infinity();
     if (triggers_.size() >= 2) mid = 0.5 * (triggers_[0].t + triggers_[1].t);
     bool byNext = triggers_.size() >= 2 && watermark_ >= mid + options_.reorderWindow;
-    if (byNext && options_.settledFrames && signalsBehind(triggers_.front())) {
+    if (byNext && options_.settledFrames && signalsBehind(triggers_.front(), false)) {
       byNext = watermark_ >= triggers_.front().t + options_.signalWait;
       if (byNext) ++stats_.framesBeforeTheirSignals;
     }
@@ -105,42 +105,31 @@ const RecordingReader::OdometryTrack* RecordingReader::chosenOdometry() const {
 bool RecordingReader::settledAlone(const Pending& trigger) {
   if (!options_.settledFrames) return false;
   const auto& conns = source_->connections();
-  bool groundTruth = false;
   for (std::size_t i = 0; i < routes_.size(); ++i) {
     const Route& r = routes_[i];
     if (!r.error.empty()) continue;
     if ((r.role == TopicRole::Scan || r.role == TopicRole::Cloud || r.role == TopicRole::Imu) &&
         TfBuffer::normalise(conns[i].topic) != TfBuffer::normalise(frameTopic_))
       return false;  // another sensor's messages may still join the frame
-    groundTruth = groundTruth || r.role == TopicRole::GroundTruth;
   }
-  const double t = trigger.t;
-  const std::string base = TfBuffer::normalise(options_.baseFrame);
-  const std::string sensor = TfBuffer::normalise(trigger.frameId);
-  if (!sensor.empty() && sensor != base && !tf_.settled(base, sensor, t)) return false;
-  // Among the connections known now: a live source lists its topics before their messages.
-  if (!odometryChosen_) chooseOdometry();
-  if (odometryFromTf_ && !tf_.settled(options_.odomFrame, base, t)) return false;
-  if (!odometryTopic_.empty()) {
-    const OdometryTrack* track = chosenOdometry();
-    if (!track || track->poses.empty() || track->poses.lastTime() < t) return false;
-  }
-  return !groundTruth || (!groundTruth_.empty() && groundTruth_.lastTime() >= t);
+  return !signalsBehind(trigger, true);
 }
 
-bool RecordingReader::signalsBehind(const Pending& trigger) {
+bool RecordingReader::signalsBehind(const Pending& trigger, bool unconnectedTransformsHold) {
   // A topic that is there (an Odometry topic, the ground truth) holds the frame from the start;
-  // a transform only once tf connects its frames: a sensor frame absent from tf is common.
+  // for the batch rule's wait a transform does only once tf connects its frames (a sensor frame
+  // absent from tf is common), for a frame settled alone always.
   const double t = trigger.t;
   const std::string base = TfBuffer::normalise(options_.baseFrame);
+  const auto transformBehind = [&](const std::string& target, const std::string& source) {
+    return (unconnectedTransformsHold || tf_.connected(target, source)) &&
+           !tf_.settled(target, source, t);
+  };
   const std::string sensor = TfBuffer::normalise(trigger.frameId);
-  if (!sensor.empty() && sensor != base && tf_.connected(base, sensor) &&
-      !tf_.settled(base, sensor, t))
-    return true;
+  if (!sensor.empty() && sensor != base && transformBehind(base, sensor)) return true;
+  // Among the connections known now: a live source lists its topics before their messages.
   if (!odometryChosen_) chooseOdometry();
-  if (odometryFromTf_ && tf_.connected(options_.odomFrame, base) &&
-      !tf_.settled(options_.odomFrame, base, t))
-    return true;
+  if (odometryFromTf_ && transformBehind(options_.odomFrame, base)) return true;
   if (!odometryTopic_.empty()) {
     const OdometryTrack* track = chosenOdometry();
     if (!track || track->poses.empty() || track->poses.lastTime() < t) return true;

@@ -193,8 +193,9 @@ class RecordingReader {
   bool readMore();
   bool emitReady(bool flushAll);
   bool settledAlone(const Pending& trigger);
-  /// A sampled signal the frame reads has no data at the frame's stamp yet (settledFrames).
-  bool signalsBehind(const Pending& trigger);
+  /// A sampled signal the frame reads has no data at the frame's stamp yet (settledFrames); a
+  /// transform whose frames tf does not connect counts only if `unconnectedTransformsHold`.
+  bool signalsBehind(const Pending& trigger, bool unconnectedTransformsHold);
   void buildFrame(const Pending& trigger, std::vector<Pending>&& joined, Frame& frame);
   void placeSensor(Pending& p);
   [[noreturn]] void fail(const RawMessage& m, const std::string& what) const;
